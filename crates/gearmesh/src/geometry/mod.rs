@@ -1,0 +1,288 @@
+//! Involute gear geometry and the kinematics of the pair (MODEL.md §2, §3).
+//!
+//! Everything here is SI (m, rad) and derived once from the validated input.
+
+mod involute;
+
+pub use involute::{inv, inv_inverse};
+
+use std::f64::consts::PI;
+
+/// Which gear of the pair.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// The driving gear (torque T0 acts on it).
+    Pinion,
+    /// The driven gear.
+    Gear,
+}
+
+/// The part of the tooth below the base circle (MODEL.md §3, Chen & Shao 2011).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RootForm {
+    /// R_f < R_b: a straight segment of half thickness h_b = R_b sin α2 from the root chord to
+    /// the base circle; `alpha3 = asin(R_b sin α2 / R_f)`, `d1 = R_b cos α2 − R_f cos α3`.
+    Straight { alpha3: f64, d1: f64 },
+    /// R_f ≥ R_b: the involute extended down to the root circle, upper limit α5 with
+    /// (R_f/R_b)² = 1 + (α2 − α5)².
+    ExtendedInvolute { alpha5: f64 },
+}
+
+/// One gear of the pair with its derived tooth geometry (MODEL.md §2–3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gear {
+    /// Number of teeth z.
+    pub teeth: u32,
+    /// Profile shift coefficient x.
+    pub profile_shift: f64,
+    /// Addendum coefficient ha*.
+    pub addendum_coeff: f64,
+    /// Tip clearance coefficient c*.
+    pub tip_clearance_coeff: f64,
+    /// Hub bore radius r_int (m).
+    pub bore_radius: f64,
+    /// Young's modulus E (Pa).
+    pub youngs_modulus: f64,
+    /// Poisson's ratio ν.
+    pub poisson_ratio: f64,
+    /// Pitch radius R = m z / 2 (m).
+    pub pitch_radius: f64,
+    /// Base radius R_b = R cos α0 (m).
+    pub base_radius: f64,
+    /// Tip (addendum) radius R_a = R + (ha* + x) m (m).
+    pub tip_radius: f64,
+    /// Root (dedendum) radius R_f = R − (ha* + c* − x) m (m).
+    pub root_radius: f64,
+    /// Half tooth angle on the base circle α2 = π/(2z) + 2 x tan α0 / z + inv α0 (rad).
+    pub alpha2: f64,
+    /// Root segment form.
+    pub root_form: RootForm,
+    /// Distance of the root chord from the gear centre along the tooth centre line, x_r (m).
+    pub root_chord: f64,
+    /// Half angle of the tooth at the root circle θf (rad).
+    pub theta_f: f64,
+    /// Tooth thickness at the root circle S_f = 2 R_f sin θf (m).
+    pub root_thickness: f64,
+}
+
+impl Gear {
+    /// Derives the tooth geometry of one gear (MODEL.md §2 and the root cases of §3).
+    pub fn new(
+        teeth: u32,
+        module: f64,
+        pressure_angle: f64,
+        profile_shift: f64,
+        addendum_coeff: f64,
+        tip_clearance_coeff: f64,
+        bore_radius: f64,
+        youngs_modulus: f64,
+        poisson_ratio: f64,
+    ) -> Self {
+        let z = f64::from(teeth);
+        let pitch_radius = module * z / 2.0;
+        let base_radius = pitch_radius * pressure_angle.cos();
+        let tip_radius = pitch_radius + (addendum_coeff + profile_shift) * module;
+        let root_radius =
+            pitch_radius - (addendum_coeff + tip_clearance_coeff - profile_shift) * module;
+        let alpha2 =
+            PI / (2.0 * z) + 2.0 * profile_shift * pressure_angle.tan() / z + inv(pressure_angle);
+        let (root_form, root_chord, theta_f, root_thickness) = if root_radius < base_radius {
+            let alpha3 = (base_radius * alpha2.sin() / root_radius).asin();
+            let d1 = base_radius * alpha2.cos() - root_radius * alpha3.cos();
+            (
+                RootForm::Straight { alpha3, d1 },
+                root_radius * alpha3.cos(),
+                alpha3,
+                2.0 * root_radius * alpha3.sin(),
+            )
+        } else {
+            let alpha5 = alpha2 - ((root_radius / base_radius).powi(2) - 1.0).sqrt();
+            let xr = base_radius * (alpha5.cos() - (alpha2 - alpha5) * alpha5.sin());
+            let hr = base_radius * (alpha5.sin() + (alpha2 - alpha5) * alpha5.cos());
+            (
+                RootForm::ExtendedInvolute { alpha5 },
+                xr,
+                (hr / xr).atan(),
+                2.0 * hr,
+            )
+        };
+        Self {
+            teeth,
+            profile_shift,
+            addendum_coeff,
+            tip_clearance_coeff,
+            bore_radius,
+            youngs_modulus,
+            poisson_ratio,
+            pitch_radius,
+            base_radius,
+            tip_radius,
+            root_radius,
+            alpha2,
+            root_form,
+            root_chord,
+            theta_f,
+            root_thickness,
+        }
+    }
+
+    /// Upper limit of the involute integration variable: α2 (straight root) or α5 (R_f ≥ R_b).
+    pub fn alpha_top(&self) -> f64 {
+        match self.root_form {
+            RootForm::Straight { .. } => self.alpha2,
+            RootForm::ExtendedInvolute { alpha5 } => alpha5,
+        }
+    }
+
+    /// Shear modulus G = E / (2(1 + ν)).
+    pub fn shear_modulus(&self) -> f64 {
+        self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+    }
+
+    /// hf = R_f / r_int, the fillet-foundation and coupling fit variable (MODEL.md §4).
+    pub fn hf(&self) -> f64 {
+        self.root_radius / self.bore_radius
+    }
+
+    /// Lever arm of the fillet-foundation load, u_f = R_b / cos α1 − x_r (MODEL.md §3).
+    pub fn fillet_lever(&self, alpha1: f64) -> f64 {
+        self.base_radius / alpha1.cos() - self.root_chord
+    }
+
+    /// Half tooth thickness at the load point h = R_b[(α1 + α2) cos α1 − sin α1] (m).
+    pub fn half_thickness_at_load(&self, alpha1: f64) -> f64 {
+        self.base_radius * ((alpha1 + self.alpha2) * alpha1.cos() - alpha1.sin())
+    }
+
+    /// Half tooth thickness on the tip circle (m), from the involute: R_a (α2 − inv α_a) with
+    /// cos α_a = R_b/R_a. Negative means a pointed (impossible) tooth.
+    pub fn tip_half_thickness(&self) -> f64 {
+        let alpha_a = (self.base_radius / self.tip_radius).acos();
+        self.tip_radius * (self.alpha2 - inv(alpha_a))
+    }
+}
+
+/// A validated gear pair: the two gears, the face width and the operating kinematics (MODEL.md §2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearPair {
+    /// Module m (m).
+    pub module: f64,
+    /// Standard pressure angle α0 (rad).
+    pub pressure_angle: f64,
+    /// Face width W (m).
+    pub face_width: f64,
+    /// The driving gear.
+    pub pinion: Gear,
+    /// The driven gear.
+    pub gear: Gear,
+    /// Operating centre distance a (m).
+    pub center_distance: f64,
+    /// Working pressure angle α_w (rad), cos α_w = (R_bp + R_bg)/a.
+    pub working_pressure_angle: f64,
+    /// Length N1N2 = a sin α_w of the line of action between the base tangent points (m).
+    pub n1n2: f64,
+    /// Start of contact A on the LOA, s_A = N1N2 − sqrt(R_ag² − R_bg²) (m).
+    pub s_a: f64,
+    /// End of contact E on the LOA, s_E = sqrt(R_ap² − R_bp²) (m).
+    pub s_e: f64,
+    /// Base pitch p_b = 2π R_bp / z_p (m).
+    pub base_pitch: f64,
+    /// Transverse contact ratio ε = (s_E − s_A)/p_b.
+    pub contact_ratio: f64,
+}
+
+impl GearPair {
+    /// Builds the pair kinematics. Without a centre distance the zero-backlash distance is used:
+    /// inv α_w = inv α0 + 2 tan α0 (x_p + x_g)/(z_p + z_g), a = (R_bp + R_bg)/cos α_w.
+    pub fn new(
+        module: f64,
+        pressure_angle: f64,
+        face_width: f64,
+        pinion: Gear,
+        gear: Gear,
+        center_distance: Option<f64>,
+    ) -> Self {
+        let rb_sum = pinion.base_radius + gear.base_radius;
+        let (center_distance, working_pressure_angle) = match center_distance {
+            Some(a) => (a, (rb_sum / a).clamp(-1.0, 1.0).acos()),
+            None => {
+                let inv_w = inv(pressure_angle)
+                    + 2.0 * pressure_angle.tan() * (pinion.profile_shift + gear.profile_shift)
+                        / f64::from(pinion.teeth + gear.teeth);
+                let aw = inv_inverse(inv_w);
+                (rb_sum / aw.cos(), aw)
+            }
+        };
+        let n1n2 = center_distance * working_pressure_angle.sin();
+        let s_a = n1n2 - (gear.tip_radius.powi(2) - gear.base_radius.powi(2)).sqrt();
+        let s_e = (pinion.tip_radius.powi(2) - pinion.base_radius.powi(2)).sqrt();
+        let base_pitch = 2.0 * PI * pinion.base_radius / f64::from(pinion.teeth);
+        let contact_ratio = (s_e - s_a) / base_pitch;
+        Self {
+            module,
+            pressure_angle,
+            face_width,
+            pinion,
+            gear,
+            center_distance,
+            working_pressure_angle,
+            n1n2,
+            s_a,
+            s_e,
+            base_pitch,
+            contact_ratio,
+        }
+    }
+
+    /// The gear on `side`.
+    pub fn gear_on(&self, side: Side) -> &Gear {
+        match side {
+            Side::Pinion => &self.pinion,
+            Side::Gear => &self.gear,
+        }
+    }
+
+    /// Force angle α1 of the tooth of `side` in contact at LOA position s (MODEL.md §2):
+    /// α1,p = s/R_bp − α2,p, α1,g = (N1N2 − s)/R_bg − α2,g.
+    pub fn force_angle(&self, side: Side, s: f64) -> f64 {
+        match side {
+            Side::Pinion => s / self.pinion.base_radius - self.pinion.alpha2,
+            Side::Gear => (self.n1n2 - s) / self.gear.base_radius - self.gear.alpha2,
+        }
+    }
+
+    /// Roll length of the tooth of `side` at LOA position s: its distance from that gear's
+    /// base tangent point (s for the pinion, N1N2 − s for the gear).
+    pub fn roll_length(&self, side: Side, s: f64) -> f64 {
+        match side {
+            Side::Pinion => s,
+            Side::Gear => self.n1n2 - s,
+        }
+    }
+
+    /// Radius on the tooth of `side` at LOA position s, sqrt(R_b² + roll²).
+    pub fn radius_at(&self, side: Side, s: f64) -> f64 {
+        let rb = self.gear_on(side).base_radius;
+        rb.hypot(self.roll_length(side, s))
+    }
+
+    /// One mesh cycle of pinion rotation, 2π/z_p (rad).
+    pub fn mesh_cycle_angle(&self) -> f64 {
+        2.0 * PI / f64::from(self.pinion.teeth)
+    }
+
+    /// Transmitted force along the LOA, F = T0 / R_bp (N).
+    pub fn mesh_force(&self, torque: f64) -> f64 {
+        torque / self.pinion.base_radius
+    }
+
+    /// Radius on the gear reached by the pinion tip, and radius on the pinion reached by the gear
+    /// tip: the start of active profile of each gear (m).
+    pub fn start_of_active_profile(&self, side: Side) -> f64 {
+        match side {
+            Side::Pinion => self.radius_at(Side::Pinion, self.s_a),
+            Side::Gear => self.radius_at(Side::Gear, self.s_e),
+        }
+    }
+}

@@ -1,0 +1,139 @@
+//! The input keys: one table that documents every key (default, unit, meaning), drives the
+//! unknown-key check with its nearest-key suggestion, and generates the commented example file.
+
+use crate::spec::InputProblem;
+
+/// One documented input key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct KeyDoc {
+    /// Dotted path, `{gear}` standing for both `pinion` and `gear`.
+    pub path: &'static str,
+    /// Default as TOML text, or "required".
+    pub default: &'static str,
+    /// Meaning and unit.
+    pub doc: &'static str,
+}
+
+/// Every input key.
+pub const KEYS: &[KeyDoc] = &[
+    KeyDoc { path: "pair.module_mm", default: "required", doc: "module m (mm)" },
+    KeyDoc { path: "pair.pressure_angle_deg", default: "20.0", doc: "standard pressure angle α0 (degrees)" },
+    KeyDoc { path: "pair.face_width_mm", default: "required", doc: "face width W (mm)" },
+    KeyDoc { path: "pair.center_distance_mm", default: "zero-backlash distance", doc: "operating centre distance a (mm)" },
+    KeyDoc { path: "{gear}.teeth", default: "required", doc: "number of teeth z" },
+    KeyDoc { path: "{gear}.profile_shift", default: "0.0", doc: "profile shift coefficient x" },
+    KeyDoc { path: "{gear}.addendum_coeff", default: "1.0", doc: "addendum coefficient ha*" },
+    KeyDoc { path: "{gear}.tip_clearance_coeff", default: "0.25", doc: "tip clearance coefficient c*" },
+    KeyDoc { path: "{gear}.bore_radius_mm", default: "required", doc: "hub bore radius r_int (mm)" },
+    KeyDoc { path: "{gear}.youngs_modulus_mpa", default: "206800.0", doc: "Young's modulus E (MPa)" },
+    KeyDoc { path: "{gear}.poisson_ratio", default: "0.3", doc: "Poisson's ratio ν" },
+    KeyDoc { path: "{gear}.tip_relief.amplitude_um", default: "0.0", doc: "tip relief amplitude Ca at the tip (µm)" },
+    KeyDoc { path: "{gear}.tip_relief.length_mm", default: "required with tip_relief", doc: "tip relief length La (mm)" },
+    KeyDoc { path: "{gear}.tip_relief.length_measure", default: "\"radial\"", doc: "where La is measured: \"radial\" | \"line_of_action\" | \"profile_arc\"" },
+    KeyDoc { path: "{gear}.tip_relief.shape", default: "\"linear\"", doc: "relief shape: \"linear\" | \"parabolic\"" },
+    KeyDoc { path: "{gear}.profile_deviation.roll_mm", default: "none", doc: "measured chart abscissa: roll length of this gear (mm), ascending" },
+    KeyDoc { path: "{gear}.profile_deviation.radius_mm", default: "none", doc: "alternative abscissa: radius (mm), ascending" },
+    KeyDoc { path: "{gear}.profile_deviation.deviation_um", default: "none", doc: "measured deviation (µm, + = material removed), linearly interpolated" },
+    KeyDoc { path: "profile_error.harmonics", default: "[]", doc: "Eq. 23 harmonics: [{ order, amplitude_um, phase_rad }], per tooth pair" },
+    KeyDoc { path: "load.torque_nm", default: "40.0", doc: "torque on the pinion T0 (N·m)" },
+    KeyDoc { path: "model.contact", default: "\"nonlinear\"", doc: "contact law: \"nonlinear\" (δ = C_h F^0.9) | \"linear\"" },
+    KeyDoc { path: "model.coupling", default: "true", doc: "gear-body coupling between adjacent loaded teeth (Eqs. 8–9)" },
+    KeyDoc { path: "model.fillet", default: "\"xie2018\"", doc: "fillet-foundation fit: \"xie2018\" (Table A.1) | \"sainsot2004\"" },
+    KeyDoc { path: "model.tooth_modulus", default: "\"E\"", doc: "beam-term modulus: \"E\" | \"plane_strain\" (E/(1−ν²))" },
+    KeyDoc { path: "model.coupling_side", default: "\"opposite\"", doc: "which neighbour Xie's tooth 2 is: \"opposite\" | \"loaded_flank\"" },
+    KeyDoc { path: "model.evaluation", default: "\"interpolated\"", doc: "beam integrals: \"interpolated\" (fast) | \"reference\" (adaptive quadrature per position)" },
+    KeyDoc { path: "sweep.positions_per_cycle", default: "360", doc: "positions per mesh cycle" },
+    KeyDoc { path: "sweep.cycles", default: "1", doc: "number of mesh cycles" },
+];
+
+/// Every concrete dotted key (with `{gear}` expanded to `pinion` and `gear`).
+pub fn known_keys() -> Vec<String> {
+    let mut out = Vec::new();
+    for k in KEYS {
+        if k.path.contains("{gear}") {
+            out.push(k.path.replace("{gear}", "pinion"));
+            out.push(k.path.replace("{gear}", "gear"));
+        } else {
+            out.push(k.path.to_string());
+        }
+    }
+    out
+}
+
+/// Levenshtein distance (for "did you mean").
+fn distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, &cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The known key nearest to `key`.
+pub fn nearest_key(key: &str) -> Option<String> {
+    let known = known_keys();
+    let mut tables: Vec<String> = known
+        .iter()
+        .flat_map(|k| {
+            let parts: Vec<&str> = k.split('.').collect();
+            (1..parts.len()).map(move |n| parts[..n].join("."))
+        })
+        .collect();
+    tables.sort();
+    tables.dedup();
+    known
+        .into_iter()
+        .chain(tables)
+        .map(|k| (distance(key, &k), k))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, k)| k)
+}
+
+/// Reports every key of `table` that is not a known key (the `[study]` table is free-form and
+/// checked by the front end; harmonics are checked by their own type).
+pub fn check_unknown_keys(table: &toml::Table, text: &str, out: &mut Vec<InputProblem>) {
+    let known = known_keys();
+    fn walk(
+        t: &toml::Table,
+        prefix: &str,
+        known: &[String],
+        text: &str,
+        out: &mut Vec<InputProblem>,
+    ) {
+        for (k, v) in t {
+            let path = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            if path == "study" || path == "profile_error.harmonics" {
+                continue;
+            }
+            let is_leaf = known.iter().any(|kk| *kk == path);
+            let is_table = known.iter().any(|kk| kk.starts_with(&format!("{path}.")));
+            match v {
+                toml::Value::Table(sub) if is_table => walk(sub, &path, known, text, out),
+                _ if is_leaf => {}
+                _ => {
+                    let hint = nearest_key(&path)
+                        .map(|n| format!(" (did you mean `{n}`?)"))
+                        .unwrap_or_default();
+                    out.push(InputProblem {
+                        key: path.clone(),
+                        value: String::new(),
+                        message: format!("unknown key{hint}"),
+                        location: crate::spec::locate_key(text, &path),
+                    });
+                }
+            }
+        }
+    }
+    walk(table, "", &known, text, out);
+}

@@ -1,0 +1,542 @@
+//! Model settings and the prepared pair: everything that depends only on the geometry and the
+//! settings, computed once, then evaluated at any mesh position for any load and deviations.
+
+use crate::deviations::PreparedDeviations;
+use crate::geometry::{GearPair, Side};
+use crate::numerics::chebyshev::Chebyshev;
+use crate::numerics::quadrature::{AdaptiveGaussKronrod, GradedGaussLegendre};
+use crate::solver::{Problem, SolveError, MAX_PAIRS};
+use crate::stiffness::beam::{beam_compliance, BeamCompliance};
+use crate::stiffness::coupling::{
+    adjacent_pair_coupling, CouplingCoefficients, CouplingSide, ToothLoad,
+};
+use crate::stiffness::foundation::{fillet_compliance, FilletCoefficients, FilletModel};
+use crate::stiffness::hertz::{ContactLaw, ContactModel};
+
+/// Modulus used in the three beam terms (MODEL.md §3, setting `tooth_modulus`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum ToothModulus {
+    /// E as written (plane stress; the paper). Default.
+    #[default]
+    #[serde(rename = "E")]
+    E,
+    /// E/(1 − ν²) (plane strain) in bending, shear and axial terms; fillet and coupling fits are
+    /// plane-strain fits already and are unchanged.
+    #[serde(rename = "plane_strain")]
+    PlaneStrain,
+}
+
+/// How the beam integrals are evaluated along the path of contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Evaluation {
+    /// Chebyshev interpolants over the path of contact, built once from graded Gauss–Legendre
+    /// quadrature (agrees with `reference` to ≤ 1e-9 relative, tested). Default.
+    #[default]
+    Interpolated,
+    /// Adaptive Gauss–Kronrod quadrature (rel. tol. 1e-13) at every position: slow, obviously
+    /// correct.
+    Reference,
+}
+
+/// The settings that make the paper's four methods (its Fig. 12) and the options of MODEL.md.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub struct ModelSettings {
+    /// Linear or nonlinear Hertzian contact.
+    pub contact: ContactModel,
+    /// Gear-body coupling between adjacent loaded teeth (Eqs. 8–9) on or off.
+    pub coupling: bool,
+    /// Fillet-foundation coefficient fit.
+    pub fillet: FilletModel,
+    /// Modulus of the beam terms.
+    pub tooth_modulus: ToothModulus,
+    /// Which neighbour Xie's tooth 2 is.
+    pub coupling_side: CouplingSide,
+    /// Interpolated (fast) or reference evaluation of the beam terms.
+    pub evaluation: Evaluation,
+}
+
+impl ModelSettings {
+    /// The paper's full model: nonlinear contact, coupling on, Table A.1, E, `opposite`.
+    pub fn paper() -> Self {
+        Self {
+            coupling: true,
+            ..Self::default()
+        }
+    }
+}
+
+/// A warning the caller should surface: the model evaluated but outside its fitted ranges or
+/// assumptions.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct Warning {
+    /// Stable machine-readable code.
+    pub code: &'static str,
+    /// Human-readable explanation with the values.
+    pub message: String,
+}
+
+/// Compliances of one tooth at one contact point (m/N).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct ToothCompliance {
+    /// Bending, shear, axial.
+    pub beam: BeamCompliance,
+    /// Fillet-foundation, Eq. (5).
+    pub fillet: f64,
+}
+
+impl ToothCompliance {
+    /// Beam plus fillet.
+    pub fn total(&self) -> f64 {
+        self.beam.total() + self.fillet
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum BeamEvaluator {
+    Interpolated {
+        bending: Chebyshev,
+        shear: Chebyshev,
+        axial: Chebyshev,
+    },
+    Reference,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct PreparedGear {
+    side: Side,
+    e_beam: f64,
+    beam: BeamEvaluator,
+    fillet: FilletCoefficients,
+    coupling: CouplingCoefficients,
+    /// Xie's tooth 1 is the tooth of the later pair (k+1) — see MODEL.md §5.
+    xie_tooth1_is_later: bool,
+}
+
+/// Relative tolerance of the Chebyshev coefficient tail (near the round-off floor of the coefficients).
+const INTERPOLANT_TOLERANCE: f64 = 1e-14;
+
+/// A gear pair prepared for evaluation under fixed settings (MODEL.md §3–6).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreparedPair {
+    pair: GearPair,
+    settings: ModelSettings,
+    contact: ContactLaw,
+    pinion: PreparedGear,
+    gear: PreparedGear,
+    warnings: Vec<Warning>,
+    /// Interpolation domain on the LOA (slightly wider than [s_A, s_E]).
+    domain: (f64, f64),
+}
+
+/// Coupling compliances between the teeth of adjacent pairs k and k+1 (m/N).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct AdjacentCoupling {
+    /// Pinion: displacement at pair k due to a unit force on pair k+1.
+    pub pinion_at_earlier: f64,
+    /// Pinion: displacement at pair k+1 due to a unit force on pair k.
+    pub pinion_at_later: f64,
+    /// Gear: displacement at pair k due to a unit force on pair k+1.
+    pub gear_at_earlier: f64,
+    /// Gear: displacement at pair k+1 due to a unit force on pair k.
+    pub gear_at_later: f64,
+}
+
+impl PreparedPair {
+    /// Prepares `pair` under `settings`: fillet and coupling coefficients per gear, the beam
+    /// interpolants over the path of contact, the contact law, and the fitted-range warnings.
+    pub fn new(pair: GearPair, settings: ModelSettings) -> Self {
+        let pad = 1e-6 * pair.base_pitch;
+        let domain = (pair.s_a - pad, pair.s_e + pad);
+        let prepare = |side: Side| {
+            let g = pair.gear_on(side);
+            let e_beam = match settings.tooth_modulus {
+                ToothModulus::E => g.youngs_modulus,
+                ToothModulus::PlaneStrain => g.youngs_modulus / (1.0 - g.poisson_ratio.powi(2)),
+            };
+            let beam = match settings.evaluation {
+                Evaluation::Reference => BeamEvaluator::Reference,
+                Evaluation::Interpolated => {
+                    let direct = |s: f64| {
+                        beam_compliance(
+                            g,
+                            pair.force_angle(side, s),
+                            e_beam,
+                            pair.face_width,
+                            &GradedGaussLegendre,
+                        )
+                    };
+                    let fit = |pick: fn(&BeamCompliance) -> f64| {
+                        Chebyshev::adaptive(
+                            &|s| pick(&direct(s)),
+                            domain.0,
+                            domain.1,
+                            INTERPOLANT_TOLERANCE,
+                        )
+                    };
+                    BeamEvaluator::Interpolated {
+                        bending: fit(|b| b.bending),
+                        shear: fit(|b| b.shear),
+                        axial: fit(|b| b.axial),
+                    }
+                }
+            };
+            let opposite = settings.coupling_side == CouplingSide::Opposite;
+            PreparedGear {
+                side,
+                e_beam,
+                beam,
+                fillet: FilletCoefficients::for_gear(settings.fillet, g),
+                coupling: CouplingCoefficients::for_gear(g),
+                xie_tooth1_is_later: match side {
+                    Side::Pinion => opposite,
+                    Side::Gear => !opposite,
+                },
+            }
+        };
+        let pinion = prepare(Side::Pinion);
+        let gear = prepare(Side::Gear);
+        let contact = ContactLaw::new(
+            settings.contact,
+            pair.pinion.youngs_modulus,
+            pair.pinion.poisson_ratio,
+            pair.gear.youngs_modulus,
+            pair.gear.poisson_ratio,
+            pair.face_width,
+        );
+        let mut out = Self {
+            pair,
+            settings,
+            contact,
+            pinion,
+            gear,
+            warnings: Vec::new(),
+            domain,
+        };
+        out.warnings = out.collect_warnings();
+        out
+    }
+
+    fn collect_warnings(&self) -> Vec<Warning> {
+        let mut w = Vec::new();
+        for pg in [&self.pinion, &self.gear] {
+            let g = self.pair.gear_on(pg.side);
+            let name = match pg.side {
+                Side::Pinion => "pinion",
+                Side::Gear => "gear",
+            };
+            let (hf_r, tf_r) = match self.settings.fillet {
+                FilletModel::Xie2018 => (
+                    crate::stiffness::fits::XIE_HF,
+                    crate::stiffness::fits::XIE_THETA_F,
+                ),
+                FilletModel::Sainsot2004 => (
+                    crate::stiffness::fits::SAINSOT_HF,
+                    crate::stiffness::fits::SAINSOT_THETA_F,
+                ),
+            };
+            if !pg.fillet.in_fitted_range {
+                w.push(Warning {
+                    code: "fillet_fit_range",
+                    message: format!(
+                        "{name}: hf = R_f/r_int = {:.4} and θf = {:.5} rad lie outside the fillet-foundation fit ({} ≤ hf ≤ {}, {} ≤ θf ≤ {}); the fit is extrapolated",
+                        g.hf(), g.theta_f, hf_r.0, hf_r.1, tf_r.0, tf_r.1
+                    ),
+                });
+            }
+            if self.settings.coupling && !pg.coupling.in_fitted_range {
+                w.push(Warning {
+                    code: "coupling_fit_range",
+                    message: format!(
+                        "{name}: hf = {:.4} and θf = {:.5} rad lie outside the coupling fit of Xie et al. (2 ≤ hf ≤ 5, 0.04 ≤ θf ≤ 0.08); the fit is extrapolated",
+                        g.hf(), g.theta_f
+                    ),
+                });
+            }
+        }
+        if self.settings.coupling && self.pair.contact_ratio >= 2.0 {
+            w.push(Warning {
+                code: "coupling_adjacent_only",
+                message: format!(
+                    "contact ratio {:.4} ≥ 2: coupling is applied between adjacent pairs only; non-adjacent coupling is taken as zero",
+                    self.pair.contact_ratio
+                ),
+            });
+        }
+        w
+    }
+
+    /// The gear pair.
+    pub fn pair(&self) -> &GearPair {
+        &self.pair
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &ModelSettings {
+        &self.settings
+    }
+
+    /// The contact law.
+    pub fn contact_law(&self) -> &ContactLaw {
+        &self.contact
+    }
+
+    /// Warnings raised while preparing (fitted ranges, coupling adjacency).
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// Fillet coefficients of one gear.
+    pub fn fillet_coefficients(&self, side: Side) -> &FilletCoefficients {
+        &self.prepared(side).fillet
+    }
+
+    /// Coupling coefficients of one gear.
+    pub fn coupling_coefficients(&self, side: Side) -> &CouplingCoefficients {
+        &self.prepared(side).coupling
+    }
+
+    /// Degree of the beam interpolants of one gear (bending, shear, axial); None in reference mode.
+    pub fn interpolant_degrees(&self, side: Side) -> Option<[usize; 3]> {
+        match &self.prepared(side).beam {
+            BeamEvaluator::Interpolated {
+                bending,
+                shear,
+                axial,
+            } => Some([bending.degree(), shear.degree(), axial.degree()]),
+            BeamEvaluator::Reference => None,
+        }
+    }
+
+    fn prepared(&self, side: Side) -> &PreparedGear {
+        match side {
+            Side::Pinion => &self.pinion,
+            Side::Gear => &self.gear,
+        }
+    }
+
+    /// Compliances of the tooth of `side` in contact at LOA position s.
+    #[inline]
+    pub fn tooth_compliance(&self, side: Side, s: f64) -> ToothCompliance {
+        let pg = self.prepared(side);
+        let g = self.pair.gear_on(side);
+        let alpha1 = self.pair.force_angle(side, s);
+        let beam = match &pg.beam {
+            BeamEvaluator::Interpolated {
+                bending,
+                shear,
+                axial,
+            } => {
+                let x = s.clamp(self.domain.0, self.domain.1);
+                BeamCompliance {
+                    bending: bending.eval(x),
+                    shear: shear.eval(x),
+                    axial: axial.eval(x),
+                }
+            }
+            BeamEvaluator::Reference => beam_compliance(
+                g,
+                alpha1,
+                pg.e_beam,
+                self.pair.face_width,
+                &AdaptiveGaussKronrod::default(),
+            ),
+        };
+        let fillet = fillet_compliance(
+            &pg.fillet,
+            alpha1,
+            g.fillet_lever(alpha1),
+            g.root_thickness,
+            g.youngs_modulus,
+            self.pair.face_width,
+        );
+        ToothCompliance { beam, fillet }
+    }
+
+    /// Coupling compliances between the teeth of adjacent pairs at s_earlier < s_later
+    /// (MODEL.md §5); zero when coupling is off.
+    #[inline]
+    pub fn adjacent_coupling(&self, s_earlier: f64, s_later: f64) -> AdjacentCoupling {
+        if !self.settings.coupling {
+            return AdjacentCoupling::default();
+        }
+        let w = self.pair.face_width;
+        let one = |side: Side| {
+            let pg = self.prepared(side);
+            let g = self.pair.gear_on(side);
+            let load = |s: f64| {
+                let a = self.pair.force_angle(side, s);
+                ToothLoad {
+                    alpha: a,
+                    u: g.fillet_lever(a),
+                }
+            };
+            adjacent_pair_coupling(
+                &pg.coupling,
+                load(s_earlier),
+                load(s_later),
+                pg.xie_tooth1_is_later,
+                g.root_thickness,
+                g.youngs_modulus,
+                w,
+            )
+        };
+        let (pe, pl) = one(Side::Pinion);
+        let (ge, gl) = one(Side::Gear);
+        AdjacentCoupling {
+            pinion_at_earlier: pe,
+            pinion_at_later: pl,
+            gear_at_earlier: ge,
+            gear_at_later: gl,
+        }
+    }
+
+    /// Number of pairs in the theoretical zone at local mesh angle θ_loc ∈ [0, 2π/z_p), and
+    /// their LOA positions s_k = s_A + R_bp θ_loc + (k − 1) p_b ≤ s_E (MODEL.md §1).
+    pub fn pairs_in_zone(&self, theta_loc: f64) -> (usize, [f64; MAX_PAIRS]) {
+        let p = &self.pair;
+        let mut s = [0.0; MAX_PAIRS];
+        let mut n = 0;
+        let tol = 1e-9 * p.base_pitch;
+        while n < MAX_PAIRS {
+            let sk = p.s_a + p.pinion.base_radius * theta_loc + n as f64 * p.base_pitch;
+            if sk > p.s_e + tol {
+                break;
+            }
+            s[n] = sk.min(p.s_e);
+            n += 1;
+        }
+        (n, s)
+    }
+
+    /// Solves the mesh at local angle θ_loc for transmitted force F and the deviations.
+    pub fn evaluate(
+        &self,
+        theta_loc: f64,
+        deviations: &PreparedDeviations,
+        force: f64,
+    ) -> Result<PositionResult, SolveError> {
+        let (n, s) = self.pairs_in_zone(theta_loc);
+        let mut pairs = [PairResult::default(); MAX_PAIRS];
+        let mut problem = Problem {
+            n,
+            compliance: [0.0; MAX_PAIRS],
+            coupling: [[0.0; MAX_PAIRS]; MAX_PAIRS],
+            deviation: [0.0; MAX_PAIRS],
+            c_h: self.contact.c_h,
+            kappa: self.contact.kappa,
+            force,
+        };
+        for k in 0..n {
+            let pr = &mut pairs[k];
+            pr.s = s[k];
+            pr.pinion = self.tooth_compliance(Side::Pinion, s[k]);
+            pr.gear = self.tooth_compliance(Side::Gear, s[k]);
+            let (ep, eg, epe) = deviations.split(s[k]);
+            pr.deviation_pinion = ep;
+            pr.deviation_gear = eg;
+            pr.profile_error = epe;
+            problem.compliance[k] = pr.pinion.total() + pr.gear.total();
+            problem.deviation[k] = ep + eg + epe;
+        }
+        for k in 0..n.saturating_sub(1) {
+            let c = self.adjacent_coupling(s[k], s[k + 1]);
+            problem.coupling[k][k + 1] = c.pinion_at_earlier + c.gear_at_earlier;
+            problem.coupling[k + 1][k] = c.pinion_at_later + c.gear_at_later;
+            pairs[k].coupling_next = Some((c.pinion_at_earlier, c.gear_at_earlier));
+            pairs[k + 1].coupling_prev = Some((c.pinion_at_later, c.gear_at_later));
+        }
+        let sol = problem.solve()?;
+        let nste = problem.deviation[..n]
+            .iter()
+            .fold(f64::INFINITY, |m, &e| m.min(e));
+        for k in 0..n {
+            let pr = &mut pairs[k];
+            pr.force = sol.forces[k];
+            pr.load_share = sol.forces[k] / force;
+            pr.loaded = sol.loaded[k];
+            pr.contact_deflection = self.contact.deflection(sol.forces[k]);
+            pr.contact_compliance = self.contact.secant_compliance(sol.forces[k]);
+        }
+        Ok(PositionResult {
+            theta_loc,
+            n_pairs: n,
+            pairs,
+            nste,
+            lste: sol.lste,
+            k_mesh: force / (sol.lste - nste),
+            loaded_pairs: sol.loaded_count(),
+            newton_iterations: sol.newton_iterations,
+            residual: sol.residual,
+        })
+    }
+}
+
+/// One tooth pair at one position.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct PairResult {
+    /// LOA position s_k (m).
+    pub s: f64,
+    /// Contact force F_k (N).
+    pub force: f64,
+    /// Load share Lsr_k = F_k/F.
+    pub load_share: f64,
+    /// Whether the pair carries load.
+    pub loaded: bool,
+    /// Pinion tooth deviation (relief + table) (m).
+    pub deviation_pinion: f64,
+    /// Gear tooth deviation (relief + table) (m).
+    pub deviation_gear: f64,
+    /// Profile error of Eq. (23) (m).
+    pub profile_error: f64,
+    /// Pinion tooth compliances.
+    pub pinion: ToothCompliance,
+    /// Gear tooth compliances.
+    pub gear: ToothCompliance,
+    /// Coupling with the previous pair k−1 (pinion, gear): displacement here per unit force
+    /// there (m/N).
+    pub coupling_prev: Option<(f64, f64)>,
+    /// Coupling with the next pair k+1 (pinion, gear) (m/N).
+    pub coupling_next: Option<(f64, f64)>,
+    /// Contact deflection C_h F^κ (m).
+    pub contact_deflection: f64,
+    /// Secant contact compliance C_h F^(κ−1) (m/N); None when unloaded under the nonlinear law.
+    pub contact_compliance: Option<f64>,
+}
+
+impl PairResult {
+    /// Total deviation e_p + e_g + profile error (m).
+    pub fn deviation(&self) -> f64 {
+        self.deviation_pinion + self.deviation_gear + self.profile_error
+    }
+}
+
+/// The mesh at one position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PositionResult {
+    /// Local angle in the mesh cycle θ_loc (rad).
+    pub theta_loc: f64,
+    /// Pairs in the theoretical zone.
+    pub n_pairs: usize,
+    /// Per pair (first `n_pairs` valid).
+    pub pairs: [PairResult; MAX_PAIRS],
+    /// δ_NSTE = min_i e_i (m), Eq. (10).
+    pub nste: f64,
+    /// δ_LSTE (m).
+    pub lste: f64,
+    /// K_mesh = F/(δ_LSTE − δ_NSTE) (N/m), Eq. (14).
+    pub k_mesh: f64,
+    /// Pairs carrying load.
+    pub loaded_pairs: usize,
+    /// Newton iterations spent.
+    pub newton_iterations: u32,
+    /// Final scaled residual.
+    pub residual: f64,
+}
+
+impl PositionResult {
+    /// The valid pairs.
+    pub fn pairs(&self) -> &[PairResult] {
+        &self.pairs[..self.n_pairs]
+    }
+}

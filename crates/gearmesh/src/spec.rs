@@ -1,0 +1,915 @@
+//! The input a user writes (`PairSpec` and friends, deserialised from TOML) and its validation
+//! into an [`Analysis`] whose values already hold every invariant.
+//!
+//! Engineering units at the edge (mm, µm, MPa, N·m, degrees), converted to SI once here.
+
+use serde::{Deserialize, Serialize};
+
+use crate::deviations::{
+    Deviations, Harmonic, LengthMeasure, ProfileTable, ReliefShape, TipRelief,
+};
+use crate::geometry::{Gear, GearPair, Side};
+use crate::mesh_cycle::Sweep;
+use crate::model::{Evaluation, ModelSettings, ToothModulus};
+use crate::solver::MAX_PAIRS;
+use crate::stiffness::coupling::CouplingSide;
+use crate::stiffness::foundation::FilletModel;
+use crate::stiffness::hertz::ContactModel;
+
+/// `[pair]`: data common to both gears.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default)]
+pub struct PairSpec {
+    /// Module m (mm). Required.
+    pub module_mm: Option<f64>,
+    /// Standard pressure angle α0 (degrees). Default 20.
+    pub pressure_angle_deg: f64,
+    /// Face width W (mm). Required.
+    pub face_width_mm: Option<f64>,
+    /// Operating centre distance a (mm). Default: the zero-backlash distance.
+    pub center_distance_mm: Option<f64>,
+}
+
+/// `[pinion.tip_relief]` / `[gear.tip_relief]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TipReliefSpec {
+    /// Amplitude at the tip Ca (µm).
+    pub amplitude_um: f64,
+    /// Length La (mm), measured as `length_measure` says.
+    pub length_mm: f64,
+    /// "radial" (default) | "line_of_action" | "profile_arc".
+    pub length_measure: LengthMeasure,
+    /// "linear" (default) | "parabolic".
+    pub shape: ReliefShape,
+}
+
+impl Default for TipReliefSpec {
+    fn default() -> Self {
+        Self {
+            amplitude_um: 0.0,
+            length_mm: 0.0,
+            length_measure: LengthMeasure::Radial,
+            shape: ReliefShape::Linear,
+        }
+    }
+}
+
+/// `[pinion.profile_deviation]`: a measured profile chart, roll length or radius → deviation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default)]
+pub struct ProfileDeviationSpec {
+    /// Roll lengths of this gear (mm, distance from its base tangent point), ascending.
+    pub roll_mm: Option<Vec<f64>>,
+    /// Alternatively, radii (mm), ascending.
+    pub radius_mm: Option<Vec<f64>>,
+    /// Deviations (µm), positive = material removed.
+    pub deviation_um: Vec<f64>,
+}
+
+/// `[pinion]` / `[gear]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct GearSpec {
+    /// Number of teeth z. Required.
+    pub teeth: Option<i64>,
+    /// Profile shift coefficient x. Default 0.
+    pub profile_shift: f64,
+    /// Addendum coefficient ha*. Default 1.
+    pub addendum_coeff: f64,
+    /// Tip clearance coefficient c*. Default 0.25.
+    pub tip_clearance_coeff: f64,
+    /// Hub bore radius r_int (mm). Required.
+    pub bore_radius_mm: Option<f64>,
+    /// Young's modulus E (MPa). Default 206800.
+    pub youngs_modulus_mpa: f64,
+    /// Poisson's ratio ν. Default 0.3.
+    pub poisson_ratio: f64,
+    /// Optional tip relief.
+    pub tip_relief: Option<TipReliefSpec>,
+    /// Optional measured deviation.
+    pub profile_deviation: Option<ProfileDeviationSpec>,
+}
+
+impl Default for GearSpec {
+    fn default() -> Self {
+        Self {
+            teeth: None,
+            profile_shift: 0.0,
+            addendum_coeff: 1.0,
+            tip_clearance_coeff: 0.25,
+            bore_radius_mm: None,
+            youngs_modulus_mpa: 206_800.0,
+            poisson_ratio: 0.3,
+            tip_relief: None,
+            profile_deviation: None,
+        }
+    }
+}
+
+/// One harmonic of `[profile_error]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HarmonicSpec {
+    /// Order j (≥ 0).
+    pub order: i64,
+    /// Amplitude A_j (µm).
+    pub amplitude_um: f64,
+    /// Phase φ_j (rad). Default 0.
+    #[serde(default)]
+    pub phase_rad: f64,
+}
+
+/// `[profile_error]`: the harmonic profile error of Eq. (23), identical for all tooth pairs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default)]
+pub struct ProfileErrorSpec {
+    /// The harmonics.
+    pub harmonics: Vec<HarmonicSpec>,
+}
+
+/// `[load]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct LoadSpec {
+    /// Torque on the pinion T0 (N·m). Default 40.
+    pub torque_nm: f64,
+}
+
+impl Default for LoadSpec {
+    fn default() -> Self {
+        Self { torque_nm: 40.0 }
+    }
+}
+
+/// `[model]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ModelSpec {
+    /// "nonlinear" (default) | "linear".
+    pub contact: ContactModel,
+    /// Gear-body coupling on (default) or off.
+    pub coupling: bool,
+    /// "xie2018" (default) | "sainsot2004".
+    pub fillet: FilletModel,
+    /// "E" (default) | "plane_strain".
+    pub tooth_modulus: ToothModulus,
+    /// "opposite" (default) | "loaded_flank".
+    pub coupling_side: CouplingSide,
+    /// "interpolated" (default) | "reference".
+    pub evaluation: Evaluation,
+}
+
+impl Default for ModelSpec {
+    fn default() -> Self {
+        Self {
+            contact: ContactModel::Nonlinear,
+            coupling: true,
+            fillet: FilletModel::Xie2018,
+            tooth_modulus: ToothModulus::E,
+            coupling_side: CouplingSide::Opposite,
+            evaluation: Evaluation::Interpolated,
+        }
+    }
+}
+
+/// `[sweep]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SweepSpec {
+    /// Positions per mesh cycle. Default 360.
+    pub positions_per_cycle: i64,
+    /// Mesh cycles. Default 1.
+    pub cycles: i64,
+}
+
+impl Default for SweepSpec {
+    fn default() -> Self {
+        Self {
+            positions_per_cycle: 360,
+            cycles: 1,
+        }
+    }
+}
+
+/// The whole input file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default)]
+pub struct InputSpec {
+    /// `[pair]`.
+    pub pair: PairSpec,
+    /// `[pinion]`.
+    pub pinion: GearSpec,
+    /// `[gear]`.
+    pub gear: GearSpec,
+    /// `[profile_error]`.
+    pub profile_error: Option<ProfileErrorSpec>,
+    /// `[load]`.
+    pub load: LoadSpec,
+    /// `[model]`.
+    pub model: ModelSpec,
+    /// `[sweep]`.
+    pub sweep: SweepSpec,
+    /// `[study]`: one parameter study, interpreted by the front end (not by the engine).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub study: Option<toml::Table>,
+}
+
+impl InputSpec {
+    /// The built-in default case: the paper's Table 1 pair (m = 1 mm, α0 = 20°, W = 20 mm,
+    /// z = 40/40, standard, E = 206.8 GPa, ν = 0.3), r_int = 6 mm, T0 = 40 N·m, nonlinear
+    /// contact, coupling on, no deviations, 360 positions per cycle.
+    pub fn paper_table1() -> Self {
+        let gear = GearSpec {
+            teeth: Some(40),
+            bore_radius_mm: Some(6.0),
+            ..GearSpec::default()
+        };
+        Self {
+            pair: PairSpec {
+                module_mm: Some(1.0),
+                pressure_angle_deg: 20.0,
+                face_width_mm: Some(20.0),
+                center_distance_mm: None,
+            },
+            pinion: gear.clone(),
+            gear,
+            ..Self::default()
+        }
+    }
+}
+
+/// One problem found in the input: the key, its value, and what is allowed.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct InputProblem {
+    /// Dotted key, e.g. `pinion.teeth`.
+    pub key: String,
+    /// The offending value as written (empty when missing).
+    pub value: String,
+    /// What is wrong and what is allowed.
+    pub message: String,
+    /// Line and column (1-based) for TOML syntax or type errors.
+    pub location: Option<(usize, usize)>,
+}
+
+impl std::fmt::Display for InputProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some((l, c)) = self.location {
+            write!(f, "line {l}, column {c}: ")?;
+        }
+        if self.value.is_empty() {
+            write!(f, "{}: {}", self.key, self.message)
+        } else {
+            write!(f, "{} = {}: {}", self.key, self.value, self.message)
+        }
+    }
+}
+
+/// Every problem of an input, reported at once.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error, Serialize)]
+pub struct InputError {
+    /// The problems, in file order where known.
+    pub problems: Vec<InputProblem>,
+}
+
+impl std::fmt::Display for InputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = self.problems.len();
+        writeln!(
+            f,
+            "invalid input ({n} problem{}):",
+            if n == 1 { "" } else { "s" }
+        )?;
+        for p in &self.problems {
+            writeln!(f, "  - {p}")?;
+        }
+        Ok(())
+    }
+}
+
+/// A validated analysis: the gear pair, settings, deviations, load and sweep, in SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Analysis {
+    /// The gear pair and its kinematics.
+    pub pair: GearPair,
+    /// The model settings.
+    pub settings: ModelSettings,
+    /// The deviations.
+    pub deviations: Deviations,
+    /// Torque on the pinion T0 (N·m).
+    pub torque: f64,
+    /// The positions.
+    pub sweep: Sweep,
+}
+
+struct Collector(Vec<InputProblem>);
+
+impl Collector {
+    fn push(
+        &mut self,
+        key: impl Into<String>,
+        value: impl std::fmt::Display,
+        message: impl Into<String>,
+    ) {
+        self.0.push(InputProblem {
+            key: key.into(),
+            value: value.to_string(),
+            message: message.into(),
+            location: None,
+        });
+    }
+
+    fn missing(&mut self, key: &str, what: &str) {
+        self.0.push(InputProblem {
+            key: key.into(),
+            value: String::new(),
+            message: format!("is required ({what})"),
+            location: None,
+        });
+    }
+
+    /// A finite number in an open/closed range; returns it when valid.
+    fn number(
+        &mut self,
+        key: &str,
+        v: f64,
+        lo: f64,
+        hi: f64,
+        lo_open: bool,
+        hi_open: bool,
+        unit: &str,
+    ) -> Option<f64> {
+        let ok_lo = if lo_open { v > lo } else { v >= lo };
+        let ok_hi = if hi_open { v < hi } else { v <= hi };
+        if v.is_finite() && ok_lo && ok_hi {
+            return Some(v);
+        }
+        let l = if lo_open { "(" } else { "[" };
+        let h = if hi_open { ")" } else { "]" };
+        let hi_s = if hi.is_infinite() {
+            "∞".to_string()
+        } else {
+            format!("{hi}")
+        };
+        let u = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        self.push(
+            key,
+            v,
+            format!("must be a finite number in {l}{lo}, {hi_s}{h}{u}"),
+        );
+        None
+    }
+}
+
+/// Limits on the number of teeth.
+pub const TEETH_RANGE: (i64, i64) = (6, 10_000);
+/// Limits on positions per cycle.
+pub const POSITIONS_RANGE: (i64, i64) = (2, 100_000_000);
+
+fn validate_gear(
+    c: &mut Collector,
+    name: &str,
+    g: &GearSpec,
+    module: Option<f64>,
+    pa: Option<f64>,
+) -> Option<Gear> {
+    let key = |k: &str| format!("{name}.{k}");
+    let teeth = match g.teeth {
+        None => {
+            c.missing(&key("teeth"), "number of teeth");
+            None
+        }
+        Some(z) if !(TEETH_RANGE.0..=TEETH_RANGE.1).contains(&z) => {
+            c.push(
+                key("teeth"),
+                z,
+                format!(
+                    "must be an integer in [{}, {}]",
+                    TEETH_RANGE.0, TEETH_RANGE.1
+                ),
+            );
+            None
+        }
+        Some(z) => Some(z as u32),
+    };
+    let x = c.number(
+        &key("profile_shift"),
+        g.profile_shift,
+        -1.0,
+        2.0,
+        false,
+        false,
+        "",
+    );
+    let ha = c.number(
+        &key("addendum_coeff"),
+        g.addendum_coeff,
+        0.0,
+        2.0,
+        true,
+        false,
+        "",
+    );
+    let cs = c.number(
+        &key("tip_clearance_coeff"),
+        g.tip_clearance_coeff,
+        0.0,
+        1.0,
+        false,
+        false,
+        "",
+    );
+    let bore = match g.bore_radius_mm {
+        None => {
+            c.missing(&key("bore_radius_mm"), "hub bore radius in mm");
+            None
+        }
+        Some(b) => c.number(
+            &key("bore_radius_mm"),
+            b,
+            0.0,
+            f64::INFINITY,
+            true,
+            true,
+            "mm",
+        ),
+    };
+    let e = c.number(
+        &key("youngs_modulus_mpa"),
+        g.youngs_modulus_mpa,
+        0.0,
+        f64::INFINITY,
+        true,
+        true,
+        "MPa",
+    );
+    let nu = c.number(
+        &key("poisson_ratio"),
+        g.poisson_ratio,
+        0.0,
+        0.5,
+        true,
+        true,
+        "",
+    );
+    let (teeth, x, ha, cs, bore, e, nu, m, pa) =
+        (teeth?, x?, ha?, cs?, bore?, e?, nu?, module?, pa?);
+    let gear = Gear::new(teeth, m, pa, x, ha, cs, bore * 1e-3, e * 1e6, nu);
+    let mut ok = true;
+    if gear.root_radius <= 0.0 {
+        c.push(
+            key("profile_shift"),
+            x,
+            format!(
+                "gives a non-positive root radius R_f = {:.4} mm",
+                gear.root_radius * 1e3
+            ),
+        );
+        ok = false;
+    } else if gear.bore_radius >= gear.root_radius {
+        c.push(
+            key("bore_radius_mm"),
+            bore,
+            format!(
+                "must be smaller than the root radius R_f = {:.4} mm",
+                gear.root_radius * 1e3
+            ),
+        );
+        ok = false;
+    }
+    if gear.tip_half_thickness() <= 0.0 {
+        c.push(
+            key("addendum_coeff"),
+            ha,
+            format!(
+                "gives a pointed tooth (tip thickness {:.4} mm ≤ 0 with profile_shift = {x}); lower the addendum or the shift",
+                2.0 * gear.tip_half_thickness() * 1e3
+            ),
+        );
+        ok = false;
+    }
+    ok.then_some(gear)
+}
+
+fn validate_relief(
+    c: &mut Collector,
+    name: &str,
+    r: &TipReliefSpec,
+    pair: &GearPair,
+    side: Side,
+) -> Option<TipRelief> {
+    let key = |k: &str| format!("{name}.tip_relief.{k}");
+    let amp = c.number(
+        &key("amplitude_um"),
+        r.amplitude_um,
+        0.0,
+        1e4,
+        false,
+        false,
+        "µm",
+    )?;
+    let len = c.number(
+        &key("length_mm"),
+        r.length_mm,
+        0.0,
+        f64::INFINITY,
+        true,
+        true,
+        "mm",
+    )?;
+    let g = pair.gear_on(side);
+    let la = len * 1e-3;
+    // The relief must start above the base circle (else the radial/arc start is undefined).
+    let max = match r.length_measure {
+        LengthMeasure::Radial => g.tip_radius - g.base_radius,
+        LengthMeasure::LineOfAction => pair.roll_length(
+            side,
+            match side {
+                Side::Pinion => pair.s_e,
+                Side::Gear => pair.s_a,
+            },
+        ),
+        LengthMeasure::ProfileArc => {
+            let roll = pair.roll_length(
+                side,
+                match side {
+                    Side::Pinion => pair.s_e,
+                    Side::Gear => pair.s_a,
+                },
+            );
+            roll * roll / (2.0 * g.base_radius)
+        }
+    };
+    if la >= max {
+        c.push(
+            key("length_mm"),
+            len,
+            format!(
+                "must be smaller than {:.4} mm (the tooth above the base circle, measured {:?})",
+                max * 1e3,
+                r.length_measure
+            ),
+        );
+        return None;
+    }
+    Some(TipRelief {
+        amplitude: amp * 1e-6,
+        length: la,
+        measure: r.length_measure,
+        shape: r.shape,
+    })
+}
+
+fn validate_table(
+    c: &mut Collector,
+    name: &str,
+    t: &ProfileDeviationSpec,
+    g: &Gear,
+) -> Option<ProfileTable> {
+    let key = |k: &str| format!("{name}.profile_deviation.{k}");
+    let (abscissa, akey, is_radius) = match (&t.roll_mm, &t.radius_mm) {
+        (Some(r), None) => (r, key("roll_mm"), false),
+        (None, Some(r)) => (r, key("radius_mm"), true),
+        _ => {
+            c.push(
+                key("roll_mm"),
+                "",
+                "give exactly one of roll_mm or radius_mm",
+            );
+            return None;
+        }
+    };
+    let mut ok = true;
+    if abscissa.len() < 2 || abscissa.len() != t.deviation_um.len() {
+        c.push(
+            key("deviation_um"),
+            format!("{} values", t.deviation_um.len()),
+            format!(
+                "must have as many values as {akey} ({}) and at least 2",
+                abscissa.len()
+            ),
+        );
+        ok = false;
+    }
+    if abscissa
+        .iter()
+        .chain(&t.deviation_um)
+        .any(|v| !v.is_finite())
+    {
+        c.push(key("deviation_um"), "", "values must be finite numbers");
+        ok = false;
+    }
+    if abscissa.windows(2).any(|w| w[1] <= w[0]) {
+        c.push(
+            akey.clone(),
+            format!("{abscissa:?}"),
+            "must be strictly increasing",
+        );
+        ok = false;
+    }
+    if is_radius && abscissa.iter().any(|&r| r * 1e-3 < g.base_radius) {
+        c.push(
+            akey,
+            format!("{abscissa:?}"),
+            format!(
+                "radii must be ≥ the base radius {:.4} mm",
+                g.base_radius * 1e3
+            ),
+        );
+        ok = false;
+    }
+    if !ok {
+        return None;
+    }
+    let roll = abscissa
+        .iter()
+        .map(|&v| {
+            if is_radius {
+                ((v * 1e-3).powi(2) - g.base_radius.powi(2)).max(0.0).sqrt()
+            } else {
+                v * 1e-3
+            }
+        })
+        .collect();
+    Some(ProfileTable {
+        roll,
+        deviation: t.deviation_um.iter().map(|v| v * 1e-6).collect(),
+    })
+}
+
+impl TryFrom<&InputSpec> for Analysis {
+    type Error = InputError;
+
+    /// Validates everything, reporting every problem at once.
+    fn try_from(spec: &InputSpec) -> Result<Self, InputError> {
+        let mut c = Collector(Vec::new());
+        let module = match spec.pair.module_mm {
+            None => {
+                c.missing("pair.module_mm", "module in mm");
+                None
+            }
+            Some(m) => c.number("pair.module_mm", m, 0.0, f64::INFINITY, true, true, "mm"),
+        };
+        let pa = c.number(
+            "pair.pressure_angle_deg",
+            spec.pair.pressure_angle_deg,
+            5.0,
+            45.0,
+            false,
+            false,
+            "degrees",
+        );
+        let width = match spec.pair.face_width_mm {
+            None => {
+                c.missing("pair.face_width_mm", "face width in mm");
+                None
+            }
+            Some(w) => c.number(
+                "pair.face_width_mm",
+                w,
+                0.0,
+                f64::INFINITY,
+                true,
+                true,
+                "mm",
+            ),
+        };
+        let center = spec.pair.center_distance_mm.map(|a| {
+            c.number(
+                "pair.center_distance_mm",
+                a,
+                0.0,
+                f64::INFINITY,
+                true,
+                true,
+                "mm",
+            )
+        });
+        let (module, pa) = (module.map(|m| m * 1e-3), pa.map(f64::to_radians));
+        let pinion = validate_gear(&mut c, "pinion", &spec.pinion, module, pa);
+        let gear = validate_gear(&mut c, "gear", &spec.gear, module, pa);
+        let torque = c.number(
+            "load.torque_nm",
+            spec.load.torque_nm,
+            0.0,
+            f64::INFINITY,
+            true,
+            true,
+            "N·m",
+        );
+        let ppc = spec.sweep.positions_per_cycle;
+        if !(POSITIONS_RANGE.0..=POSITIONS_RANGE.1).contains(&ppc) {
+            c.push(
+                "sweep.positions_per_cycle",
+                ppc,
+                format!(
+                    "must be an integer in [{}, {}]",
+                    POSITIONS_RANGE.0, POSITIONS_RANGE.1
+                ),
+            );
+        }
+        if !(1..=1_000_000).contains(&spec.sweep.cycles) {
+            c.push(
+                "sweep.cycles",
+                spec.sweep.cycles,
+                "must be an integer in [1, 1000000]",
+            );
+        }
+        let mut harmonics = Vec::new();
+        if let Some(pe) = &spec.profile_error {
+            for (i, h) in pe.harmonics.iter().enumerate() {
+                let key = |k: &str| format!("profile_error.harmonics[{i}].{k}");
+                let order = if (0..=10_000).contains(&h.order) {
+                    Some(h.order as u32)
+                } else {
+                    c.push(key("order"), h.order, "must be an integer in [0, 10000]");
+                    None
+                };
+                let a = c.number(
+                    &key("amplitude_um"),
+                    h.amplitude_um,
+                    -1e4,
+                    1e4,
+                    false,
+                    false,
+                    "µm",
+                );
+                let p = c.number(
+                    &key("phase_rad"),
+                    h.phase_rad,
+                    -1e6,
+                    1e6,
+                    false,
+                    false,
+                    "rad",
+                );
+                if let (Some(order), Some(a), Some(phase)) = (order, a, p) {
+                    harmonics.push(Harmonic {
+                        order,
+                        amplitude: a * 1e-6,
+                        phase,
+                    });
+                }
+            }
+        }
+        let pair = match (module, pa, width, pinion, gear, center.unwrap_or(Some(0.0))) {
+            (Some(m), Some(pa), Some(w), Some(p), Some(g), Some(_)) => {
+                let a = spec.pair.center_distance_mm.map(|a| a * 1e-3);
+                if let Some(a) = a {
+                    if a <= p.base_radius + g.base_radius {
+                        c.push(
+                            "pair.center_distance_mm",
+                            a * 1e3,
+                            format!(
+                                "must exceed the sum of the base radii {:.4} mm",
+                                (p.base_radius + g.base_radius) * 1e3
+                            ),
+                        );
+                    }
+                }
+                let pair = GearPair::new(m, pa, w * 1e-3, p, g, a);
+                check_kinematics(&mut c, &pair);
+                Some(pair)
+            }
+            _ => None,
+        };
+        let mut deviations = Deviations {
+            profile_error: harmonics,
+            ..Deviations::default()
+        };
+        if let Some(pair) = &pair {
+            if let Some(r) = &spec.pinion.tip_relief {
+                deviations.pinion_relief = validate_relief(&mut c, "pinion", r, pair, Side::Pinion);
+            }
+            if let Some(r) = &spec.gear.tip_relief {
+                deviations.gear_relief = validate_relief(&mut c, "gear", r, pair, Side::Gear);
+            }
+            if let Some(t) = &spec.pinion.profile_deviation {
+                deviations.pinion_table = validate_table(&mut c, "pinion", t, &pair.pinion);
+            }
+            if let Some(t) = &spec.gear.profile_deviation {
+                deviations.gear_table = validate_table(&mut c, "gear", t, &pair.gear);
+            }
+        }
+        if !c.0.is_empty() {
+            return Err(InputError { problems: c.0 });
+        }
+        let (Some(pair), Some(torque)) = (pair, torque) else {
+            return Err(InputError { problems: c.0 });
+        };
+        let m = &spec.model;
+        Ok(Analysis {
+            pair,
+            settings: ModelSettings {
+                contact: m.contact,
+                coupling: m.coupling,
+                fillet: m.fillet,
+                tooth_modulus: m.tooth_modulus,
+                coupling_side: m.coupling_side,
+                evaluation: m.evaluation,
+            },
+            deviations,
+            torque,
+            sweep: Sweep {
+                positions_per_cycle: ppc as usize,
+                cycles: spec.sweep.cycles as usize,
+            },
+        })
+    }
+}
+
+fn check_kinematics(c: &mut Collector, pair: &GearPair) {
+    if pair.s_a <= 0.0 {
+        c.push(
+            "gear.addendum_coeff",
+            pair.gear.addendum_coeff,
+            format!(
+                "the gear tip reaches below the pinion base circle (s_A = {:.4} mm < 0: involute interference); reduce the gear addendum or add pinion profile shift",
+                pair.s_a * 1e3
+            ),
+        );
+    }
+    if pair.s_e >= pair.n1n2 {
+        c.push(
+            "pinion.addendum_coeff",
+            pair.pinion.addendum_coeff,
+            format!(
+                "the pinion tip reaches below the gear base circle (s_E = {:.4} mm ≥ N1N2 = {:.4} mm: involute interference)",
+                pair.s_e * 1e3,
+                pair.n1n2 * 1e3
+            ),
+        );
+    }
+    if pair.contact_ratio < 1.0 {
+        c.push(
+            "pair",
+            format!("contact ratio {:.4}", pair.contact_ratio),
+            "the gears cannot mesh continuously: the contact ratio must be at least 1",
+        );
+    } else if pair.contact_ratio.ceil() as usize > MAX_PAIRS {
+        c.push(
+            "pair",
+            format!("contact ratio {:.4}", pair.contact_ratio),
+            format!(
+                "at most {MAX_PAIRS} pairs in contact are supported (contact ratio < {MAX_PAIRS})"
+            ),
+        );
+    }
+}
+
+/// Parses TOML text into an [`InputSpec`]; syntax and type errors carry line and column, and
+/// unknown keys are reported with the nearest known key.
+pub fn parse_toml(text: &str) -> Result<InputSpec, InputError> {
+    let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
+    let mut problems = Vec::new();
+    crate::keys::check_unknown_keys(&table, text, &mut problems);
+    if !problems.is_empty() {
+        return Err(InputError { problems });
+    }
+    toml::from_str::<InputSpec>(text).map_err(|e| toml_error(text, &e))
+}
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// Locates a dotted key in the text (best effort) for error messages.
+pub(crate) fn locate_key(text: &str, key: &str) -> Option<(usize, usize)> {
+    let last = key.rsplit('.').next()?;
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let trimmed = line.trim_start();
+        if trimmed.starts_with(last) && trimmed[last.len()..].trim_start().starts_with('=') {
+            let col = line.len() - trimmed.len();
+            return Some(line_col(text, offset + col));
+        }
+        offset += line.len();
+    }
+    None
+}
+
+fn toml_error(text: &str, e: &toml::de::Error) -> InputError {
+    let location = e.span().map(|s| line_col(text, s.start));
+    InputError {
+        problems: vec![InputProblem {
+            key: "toml".into(),
+            value: String::new(),
+            message: e.message().trim().to_string(),
+            location,
+        }],
+    }
+}
+
+impl Analysis {
+    /// Parses and validates TOML text.
+    pub fn from_toml(text: &str) -> Result<Self, InputError> {
+        Self::try_from(&parse_toml(text)?)
+    }
+}

@@ -1,0 +1,80 @@
+//! Tooth bending, shear and axial compression compliances, Eqs. (1)–(3), for the non-uniform
+//! cantilever of Chen & Shao (2011) (MODEL.md §3).
+
+use crate::geometry::{Gear, RootForm};
+use crate::numerics::quadrature::Integrator;
+
+/// The three beam compliances of one tooth at one load point (m/N).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct BeamCompliance {
+    /// Bending, 1/K_b.
+    pub bending: f64,
+    /// Shear, 1/K_s.
+    pub shear: f64,
+    /// Axial compression, 1/K_a.
+    pub axial: f64,
+}
+
+impl BeamCompliance {
+    /// 1/K_b + 1/K_s + 1/K_a.
+    pub fn total(&self) -> f64 {
+        self.bending + self.shear + self.axial
+    }
+}
+
+/// Integrands of the involute part in the variable α ∈ [−α1, α_top], without the factor 1/(EW):
+/// bending 3{1 + cos α1[(α2 − α) sin α − cos α]}² (α2 − α) cos α / (2[sin α + (α2 − α) cos α]³),
+/// shear 1.2(1 + ν)(α2 − α) cos α cos²α1 / [sin α + (α2 − α) cos α],
+/// axial (α2 − α) cos α sin²α1 / (2[sin α + (α2 − α) cos α]).
+#[inline]
+fn involute_integrand(alpha: f64, alpha1: f64, alpha2: f64, nu: f64) -> [f64; 3] {
+    let (s, c) = alpha.sin_cos();
+    let (s1, c1) = alpha1.sin_cos();
+    let arm = alpha2 - alpha;
+    let hx = s + arm * c; // h_x / R_b
+    let jac = arm * c; // |dx/dα| / R_b
+    let moment = 1.0 + c1 * (arm * s - c);
+    [
+        3.0 * moment * moment * jac / (2.0 * hx * hx * hx),
+        1.2 * (1.0 + nu) * jac * c1 * c1 / hx,
+        jac * s1 * s1 / (2.0 * hx),
+    ]
+}
+
+/// Beam compliances of `gear`'s tooth loaded at force angle `alpha1`, with beam modulus
+/// `e_beam` (E, or E/(1−ν²) for `tooth_modulus = "plane_strain"`) and face width `w`.
+///
+/// Involute part by the quadrature `rule` over α ∈ [−α1, α_top]; when R_f < R_b the straight root
+/// segment is added in closed form (MODEL.md §3):
+/// 1/K_b,root = [(1 − (R_f/R_b) cos α1 cos α3)³ − (1 − cos α1 cos α2)³] / (2EW cos α1 sin³α2),
+/// 1/K_s,root = 1.2(1 + ν) cos²α1 d1 / (EW R_b sin α2), 1/K_a,root = sin²α1 d1 / (2EW R_b sin α2).
+pub fn beam_compliance<I: Integrator>(
+    gear: &Gear,
+    alpha1: f64,
+    e_beam: f64,
+    w: f64,
+    rule: &I,
+) -> BeamCompliance {
+    let alpha2 = gear.alpha2;
+    let nu = gear.poisson_ratio;
+    let ew = e_beam * w;
+    let f = |a: f64| involute_integrand(a, alpha1, alpha2, nu);
+    let [ib, is, ia] = rule.integrate(&f, -alpha1, gear.alpha_top());
+    let mut out = BeamCompliance {
+        bending: ib / ew,
+        shear: is / ew,
+        axial: ia / ew,
+    };
+    if let RootForm::Straight { alpha3, d1 } = gear.root_form {
+        let (s1, c1) = alpha1.sin_cos();
+        let rb = gear.base_radius;
+        let rf = gear.root_radius;
+        let sa2 = alpha2.sin();
+        let top = 1.0 - (rf / rb) * c1 * alpha3.cos();
+        let bottom = 1.0 - c1 * alpha2.cos();
+        out.bending += (top.powi(3) - bottom.powi(3)) / (2.0 * ew * c1 * sa2.powi(3));
+        out.shear += 1.2 * (1.0 + nu) * c1 * c1 * d1 / (ew * rb * sa2);
+        out.axial += s1 * s1 * d1 / (2.0 * ew * rb * sa2);
+    }
+    out
+}

@@ -1,0 +1,7 @@
+//! The compliances of one tooth pair, one formula per function (MODEL.md §3–6).
+
+pub mod beam;
+pub mod coupling;
+pub mod fits;
+pub mod foundation;
+pub mod hertz;
