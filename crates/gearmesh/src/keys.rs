@@ -116,7 +116,7 @@ pub fn check_unknown_keys(table: &toml::Table, text: &str, out: &mut Vec<InputPr
             if path == "study" || path == "profile_error.harmonics" {
                 continue;
             }
-            let is_leaf = known.iter().any(|kk| *kk == path);
+            let is_leaf = known.contains(&path);
             let is_table = known.iter().any(|kk| kk.starts_with(&format!("{path}.")));
             match v {
                 toml::Value::Table(sub) if is_table => walk(sub, &path, known, text, out),

@@ -94,9 +94,8 @@ impl Problem {
             return Err(SolveError::Invalid("contact law"));
         }
         for i in 0..self.n {
-            if !(self.compliance[i].is_finite() && self.compliance[i] >= 0.0)
-                || !self.deviation[i].is_finite()
-            {
+            let c = self.compliance[i];
+            if !(c.is_finite() && c >= 0.0 && self.deviation[i].is_finite()) {
                 return Err(SolveError::Invalid(
                     "pair compliance or deviation not finite",
                 ));

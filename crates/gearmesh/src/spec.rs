@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::deviations::{
     Deviations, Harmonic, LengthMeasure, ProfileTable, ReliefShape, TipRelief,
 };
-use crate::geometry::{Gear, GearPair, Side};
+use crate::geometry::{Gear, GearBlank, GearPair, Side};
 use crate::mesh_cycle::Sweep;
 use crate::model::{Evaluation, ModelSettings, ToothModulus};
 use crate::solver::MAX_PAIRS;
@@ -328,40 +328,91 @@ impl Collector {
         });
     }
 
-    /// A finite number in an open/closed range; returns it when valid.
-    fn number(
-        &mut self,
-        key: &str,
-        v: f64,
-        lo: f64,
-        hi: f64,
-        lo_open: bool,
-        hi_open: bool,
-        unit: &str,
-    ) -> Option<f64> {
-        let ok_lo = if lo_open { v > lo } else { v >= lo };
-        let ok_hi = if hi_open { v < hi } else { v <= hi };
-        if v.is_finite() && ok_lo && ok_hi {
+    /// A finite number in `range`; returns it when valid.
+    fn number(&mut self, key: &str, v: f64, range: Range, unit: &str) -> Option<f64> {
+        if range.contains(v) {
             return Some(v);
         }
-        let l = if lo_open { "(" } else { "[" };
-        let h = if hi_open { ")" } else { "]" };
-        let hi_s = if hi.is_infinite() {
-            "∞".to_string()
-        } else {
-            format!("{hi}")
-        };
         let u = if unit.is_empty() {
             String::new()
         } else {
             format!(" {unit}")
         };
-        self.push(
-            key,
-            v,
-            format!("must be a finite number in {l}{lo}, {hi_s}{h}{u}"),
-        );
+        self.push(key, v, format!("must be a finite number in {range}{u}"));
         None
+    }
+}
+
+/// An interval of allowed values, open or closed at each end.
+#[derive(Debug, Clone, Copy)]
+struct Range {
+    lo: f64,
+    hi: f64,
+    lo_open: bool,
+    hi_open: bool,
+}
+
+impl Range {
+    /// (0, ∞).
+    const POSITIVE: Self = Self {
+        lo: 0.0,
+        hi: f64::INFINITY,
+        lo_open: true,
+        hi_open: true,
+    };
+
+    const fn closed(lo: f64, hi: f64) -> Self {
+        Self {
+            lo,
+            hi,
+            lo_open: false,
+            hi_open: false,
+        }
+    }
+
+    const fn open(lo: f64, hi: f64) -> Self {
+        Self {
+            lo,
+            hi,
+            lo_open: true,
+            hi_open: true,
+        }
+    }
+
+    /// (lo, hi].
+    const fn left_open(lo: f64, hi: f64) -> Self {
+        Self {
+            lo,
+            hi,
+            lo_open: true,
+            hi_open: false,
+        }
+    }
+
+    fn contains(&self, v: f64) -> bool {
+        let ok_lo = if self.lo_open {
+            v > self.lo
+        } else {
+            v >= self.lo
+        };
+        let ok_hi = if self.hi_open {
+            v < self.hi
+        } else {
+            v <= self.hi
+        };
+        v.is_finite() && ok_lo && ok_hi
+    }
+}
+
+impl std::fmt::Display for Range {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let l = if self.lo_open { "(" } else { "[" };
+        let h = if self.hi_open { ")" } else { "]" };
+        if self.hi.is_infinite() {
+            write!(f, "{l}{}, ∞)", self.lo)
+        } else {
+            write!(f, "{l}{}, {}{h}", self.lo, self.hi)
+        }
     }
 }
 
@@ -399,28 +450,19 @@ fn validate_gear(
     let x = c.number(
         &key("profile_shift"),
         g.profile_shift,
-        -1.0,
-        2.0,
-        false,
-        false,
+        Range::closed(-1.0, 2.0),
         "",
     );
     let ha = c.number(
         &key("addendum_coeff"),
         g.addendum_coeff,
-        0.0,
-        2.0,
-        true,
-        false,
+        Range::left_open(0.0, 2.0),
         "",
     );
     let cs = c.number(
         &key("tip_clearance_coeff"),
         g.tip_clearance_coeff,
-        0.0,
-        1.0,
-        false,
-        false,
+        Range::closed(0.0, 1.0),
         "",
     );
     let bore = match g.bore_radius_mm {
@@ -428,37 +470,32 @@ fn validate_gear(
             c.missing(&key("bore_radius_mm"), "hub bore radius in mm");
             None
         }
-        Some(b) => c.number(
-            &key("bore_radius_mm"),
-            b,
-            0.0,
-            f64::INFINITY,
-            true,
-            true,
-            "mm",
-        ),
+        Some(b) => c.number(&key("bore_radius_mm"), b, Range::POSITIVE, "mm"),
     };
     let e = c.number(
         &key("youngs_modulus_mpa"),
         g.youngs_modulus_mpa,
-        0.0,
-        f64::INFINITY,
-        true,
-        true,
+        Range::POSITIVE,
         "MPa",
     );
     let nu = c.number(
         &key("poisson_ratio"),
         g.poisson_ratio,
-        0.0,
-        0.5,
-        true,
-        true,
+        Range::open(0.0, 0.5),
         "",
     );
     let (teeth, x, ha, cs, bore, e, nu, m, pa) =
         (teeth?, x?, ha?, cs?, bore?, e?, nu?, module?, pa?);
-    let gear = Gear::new(teeth, m, pa, x, ha, cs, bore * 1e-3, e * 1e6, nu);
+    let blank = GearBlank {
+        teeth,
+        profile_shift: x,
+        addendum_coeff: ha,
+        tip_clearance_coeff: cs,
+        bore_radius: bore * 1e-3,
+        youngs_modulus: e * 1e6,
+        poisson_ratio: nu,
+    };
+    let gear = Gear::new(blank, m, pa);
     let mut ok = true;
     if gear.root_radius <= 0.0 {
         c.push(
@@ -506,21 +543,10 @@ fn validate_relief(
     let amp = c.number(
         &key("amplitude_um"),
         r.amplitude_um,
-        0.0,
-        1e4,
-        false,
-        false,
+        Range::closed(0.0, 1e4),
         "µm",
     )?;
-    let len = c.number(
-        &key("length_mm"),
-        r.length_mm,
-        0.0,
-        f64::INFINITY,
-        true,
-        true,
-        "mm",
-    )?;
+    let len = c.number(&key("length_mm"), r.length_mm, Range::POSITIVE, "mm")?;
     let g = pair.gear_on(side);
     let la = len * 1e-3;
     // The relief must start above the base circle (else the radial/arc start is undefined).
@@ -652,15 +678,12 @@ impl TryFrom<&InputSpec> for Analysis {
                 c.missing("pair.module_mm", "module in mm");
                 None
             }
-            Some(m) => c.number("pair.module_mm", m, 0.0, f64::INFINITY, true, true, "mm"),
+            Some(m) => c.number("pair.module_mm", m, Range::POSITIVE, "mm"),
         };
         let pa = c.number(
             "pair.pressure_angle_deg",
             spec.pair.pressure_angle_deg,
-            5.0,
-            45.0,
-            false,
-            false,
+            Range::closed(5.0, 45.0),
             "degrees",
         );
         let width = match spec.pair.face_width_mm {
@@ -668,37 +691,19 @@ impl TryFrom<&InputSpec> for Analysis {
                 c.missing("pair.face_width_mm", "face width in mm");
                 None
             }
-            Some(w) => c.number(
-                "pair.face_width_mm",
-                w,
-                0.0,
-                f64::INFINITY,
-                true,
-                true,
-                "mm",
-            ),
+            Some(w) => c.number("pair.face_width_mm", w, Range::POSITIVE, "mm"),
         };
-        let center = spec.pair.center_distance_mm.map(|a| {
-            c.number(
-                "pair.center_distance_mm",
-                a,
-                0.0,
-                f64::INFINITY,
-                true,
-                true,
-                "mm",
-            )
-        });
+        let center = spec
+            .pair
+            .center_distance_mm
+            .map(|a| c.number("pair.center_distance_mm", a, Range::POSITIVE, "mm"));
         let (module, pa) = (module.map(|m| m * 1e-3), pa.map(f64::to_radians));
         let pinion = validate_gear(&mut c, "pinion", &spec.pinion, module, pa);
         let gear = validate_gear(&mut c, "gear", &spec.gear, module, pa);
         let torque = c.number(
             "load.torque_nm",
             spec.load.torque_nm,
-            0.0,
-            f64::INFINITY,
-            true,
-            true,
+            Range::POSITIVE,
             "N·m",
         );
         let ppc = spec.sweep.positions_per_cycle;
@@ -732,19 +737,13 @@ impl TryFrom<&InputSpec> for Analysis {
                 let a = c.number(
                     &key("amplitude_um"),
                     h.amplitude_um,
-                    -1e4,
-                    1e4,
-                    false,
-                    false,
+                    Range::closed(-1e4, 1e4),
                     "µm",
                 );
                 let p = c.number(
                     &key("phase_rad"),
                     h.phase_rad,
-                    -1e6,
-                    1e6,
-                    false,
-                    false,
+                    Range::closed(-1e6, 1e6),
                     "rad",
                 );
                 if let (Some(order), Some(a), Some(phase)) = (order, a, p) {

@@ -29,6 +29,25 @@ pub enum RootForm {
     ExtendedInvolute { alpha5: f64 },
 }
 
+/// The data that define one gear of the pair (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GearBlank {
+    /// Number of teeth z.
+    pub teeth: u32,
+    /// Profile shift coefficient x.
+    pub profile_shift: f64,
+    /// Addendum coefficient ha*.
+    pub addendum_coeff: f64,
+    /// Tip clearance coefficient c*.
+    pub tip_clearance_coeff: f64,
+    /// Hub bore radius r_int (m).
+    pub bore_radius: f64,
+    /// Young's modulus E (Pa).
+    pub youngs_modulus: f64,
+    /// Poisson's ratio ν.
+    pub poisson_ratio: f64,
+}
+
 /// One gear of the pair with its derived tooth geometry (MODEL.md §2–3).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Gear {
@@ -68,17 +87,16 @@ pub struct Gear {
 
 impl Gear {
     /// Derives the tooth geometry of one gear (MODEL.md §2 and the root cases of §3).
-    pub fn new(
-        teeth: u32,
-        module: f64,
-        pressure_angle: f64,
-        profile_shift: f64,
-        addendum_coeff: f64,
-        tip_clearance_coeff: f64,
-        bore_radius: f64,
-        youngs_modulus: f64,
-        poisson_ratio: f64,
-    ) -> Self {
+    pub fn new(blank: GearBlank, module: f64, pressure_angle: f64) -> Self {
+        let GearBlank {
+            teeth,
+            profile_shift,
+            addendum_coeff,
+            tip_clearance_coeff,
+            bore_radius,
+            youngs_modulus,
+            poisson_ratio,
+        } = blank;
         let z = f64::from(teeth);
         let pitch_radius = module * z / 2.0;
         let base_radius = pitch_radius * pressure_angle.cos();

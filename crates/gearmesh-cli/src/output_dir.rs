@@ -1,0 +1,97 @@
+//! Results are written into a fresh staging folder beside the target and renamed into place
+//! only when complete, so a failing or interrupted run never leaves partial results. An existing
+//! target is replaced only if it is an earlier gearmesh result (it holds `summary.json`) or empty;
+//! anything else is refused.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+
+/// A staging folder that becomes the output folder on `commit`, and is removed on drop otherwise.
+pub struct Staging {
+    target: PathBuf,
+    dir: PathBuf,
+    committed: bool,
+}
+
+fn is_replaceable(dir: &Path) -> Result<bool> {
+    let mut entries =
+        std::fs::read_dir(dir).with_context(|| format!("cannot read {}", dir.display()))?;
+    Ok(dir.join("summary.json").is_file() || entries.next().is_none())
+}
+
+impl Staging {
+    /// Prepares a staging folder for `target`.
+    pub fn new(target: &Path) -> Result<Self> {
+        if target.exists() {
+            if !target.is_dir() {
+                bail!(
+                    "output path {} exists and is not a folder",
+                    target.display()
+                );
+            }
+            if !is_replaceable(target)? {
+                bail!(
+                    "output folder {} exists and is not a gearmesh result (no summary.json): refusing to mix results; choose another --out or remove it",
+                    target.display()
+                );
+            }
+        }
+        let parent = match target.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        std::fs::create_dir_all(&parent)
+            .with_context(|| format!("cannot create {}", parent.display()))?;
+        let name = target.file_name().map_or_else(
+            || "gearmesh-out".into(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        let dir = parent.join(format!(".{name}.partial-{}", std::process::id()));
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir).ok();
+        }
+        std::fs::create_dir(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        Ok(Self {
+            target: target.to_path_buf(),
+            dir,
+            committed: false,
+        })
+    }
+
+    /// Creates a file in the staging folder.
+    pub fn create(&self, name: &str) -> Result<BufWriter<File>> {
+        let path = self.dir.join(name);
+        Ok(BufWriter::new(File::create(&path).with_context(|| {
+            format!("cannot create {}", path.display())
+        })?))
+    }
+
+    /// Path of a file in the staging folder.
+    #[allow(dead_code)]
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.dir.join(name)
+    }
+
+    /// Moves the finished results into place.
+    pub fn commit(mut self) -> Result<()> {
+        if self.target.exists() {
+            std::fs::remove_dir_all(&self.target)
+                .with_context(|| format!("cannot replace {}", self.target.display()))?;
+        }
+        std::fs::rename(&self.dir, &self.target)
+            .with_context(|| format!("cannot move results into {}", self.target.display()))?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        if !self.committed {
+            std::fs::remove_dir_all(&self.dir).ok();
+        }
+    }
+}
