@@ -157,37 +157,59 @@ fn gk15<const N: usize>(f: &dyn Fn(f64) -> [f64; N], a: f64, b: f64) -> ([f64; N
     (k, err)
 }
 
-impl AdaptiveGaussKronrod {
-    fn recurse<const N: usize>(
-        &self,
-        f: &dyn Fn(f64) -> [f64; N],
-        a: f64,
-        b: f64,
-        whole: [f64; N],
-        err: [f64; N],
-        depth: u32,
-    ) -> [f64; N] {
-        let ok = (0..N).all(|c| err[c] <= self.rel_tol * whole[c].abs() + self.abs_tol);
-        if ok || depth >= 40 {
-            return whole;
-        }
-        let m = 0.5 * (a + b);
-        let (l, le) = gk15(f, a, m);
-        let (r, re) = gk15(f, m, b);
-        let left = self.recurse(f, a, m, l, le, depth + 1);
-        let right = self.recurse(f, m, b, r, re, depth + 1);
-        let mut out = [0.0; N];
-        for c in 0..N {
-            out[c] = left[c] + right[c];
-        }
-        out
-    }
-}
+/// Most subintervals the adaptive rule may create (bounded work whatever the integrand).
+const MAX_INTERVALS: usize = 4096;
 
 impl Integrator for AdaptiveGaussKronrod {
+    /// Globally adaptive: bisect the interval with the largest error estimate until the summed
+    /// estimate meets the tolerance (componentwise) or MAX_INTERVALS is reached. The estimate
+    /// |K15 − G7| is floored at 4 ulps of the interval's contribution (round-off).
     fn integrate<const N: usize>(&self, f: &dyn Fn(f64) -> [f64; N], a: f64, b: f64) -> [f64; N] {
-        let (whole, err) = gk15(f, a, b);
-        self.recurse(f, a, b, whole, err, 0)
+        let floor = |v: &[f64; N], e: &mut [f64; N]| {
+            for c in 0..N {
+                e[c] = e[c].max(4.0 * f64::EPSILON * v[c].abs());
+            }
+        };
+        let (v0, mut e0) = gk15(f, a, b);
+        floor(&v0, &mut e0);
+        let mut intervals = vec![(a, b, v0, e0)];
+        loop {
+            let mut total = [0.0; N];
+            let mut err = [0.0; N];
+            for (_, _, v, e) in &intervals {
+                for c in 0..N {
+                    total[c] += v[c];
+                    err[c] += e[c];
+                }
+            }
+            let done = (0..N).all(|c| err[c] <= self.rel_tol * total[c].abs() + self.abs_tol);
+            if done || intervals.len() >= MAX_INTERVALS {
+                return total;
+            }
+            // Split the interval whose worst component error, relative to the tolerance, is largest.
+            let weight = |e: &[f64; N]| {
+                (0..N)
+                    .map(|c| {
+                        e[c] / (self.rel_tol * total[c].abs() + self.abs_tol + f64::MIN_POSITIVE)
+                    })
+                    .fold(0.0_f64, f64::max)
+            };
+            let (k, _) = intervals
+                .iter()
+                .enumerate()
+                .map(|(k, iv)| (k, weight(&iv.3)))
+                .fold(
+                    (0, -1.0),
+                    |best, cur| if cur.1 > best.1 { cur } else { best },
+                );
+            let (lo, hi, _, _) = intervals.swap_remove(k);
+            let mid = 0.5 * (lo + hi);
+            for (x0, x1) in [(lo, mid), (mid, hi)] {
+                let (v, mut e) = gk15(f, x0, x1);
+                floor(&v, &mut e);
+                intervals.push((x0, x1, v, e));
+            }
+        }
     }
 }
 
