@@ -3,7 +3,7 @@
 
 use crate::deviations::PreparedDeviations;
 use crate::geometry::{GearPair, Side};
-use crate::numerics::chebyshev::Chebyshev;
+use crate::numerics::chebyshev::VectorChebyshev;
 use crate::numerics::quadrature::{AdaptiveGaussKronrod, GradedGaussLegendre};
 use crate::solver::{Problem, SolveError, MAX_PAIRS};
 use crate::stiffness::beam::{beam_compliance, BeamCompliance};
@@ -92,13 +92,12 @@ impl ToothCompliance {
     }
 }
 
+/// Bending, shear, axial and fillet compliance of one gear's tooth along s.
+type ToothInterpolant = VectorChebyshev<4>;
+
 #[derive(Debug, Clone, PartialEq)]
 enum BeamEvaluator {
-    Interpolated {
-        bending: Chebyshev,
-        shear: Chebyshev,
-        axial: Chebyshev,
-    },
+    Interpolated(ToothInterpolant),
     Reference,
 }
 
@@ -113,8 +112,10 @@ struct PreparedGear {
     xie_tooth1_is_later: bool,
 }
 
-/// Relative tolerance of the Chebyshev coefficient tail (near the round-off floor of the coefficients).
-const INTERPOLANT_TOLERANCE: f64 = 1e-14;
+/// Relative tolerance of the Chebyshev coefficient tail: 1e-13 of the largest coefficient keeps
+/// the interpolants within ~1e-12 of the direct evaluation (tested ≤ 1e-9), a little above the
+/// round-off floor of the sampled quadrature.
+const INTERPOLANT_TOLERANCE: f64 = 1e-13;
 
 /// A gear pair prepared for evaluation under fixed settings (MODEL.md §3–6).
 #[derive(Debug, Clone, PartialEq)]
@@ -127,6 +128,10 @@ pub struct PreparedPair {
     warnings: Vec<Warning>,
     /// Interpolation domain on the LOA (slightly wider than [s_A, s_E]).
     domain: (f64, f64),
+    /// Coupling of adjacent pairs as a function of the earlier pair's s (the later one is one
+    /// base pitch further): pinion/gear at earlier/later. None when coupling is off or in
+    /// reference mode.
+    coupling_interpolant: Option<VectorChebyshev<4>>,
 }
 
 /// Coupling compliances between the teeth of adjacent pairs k and k+1 (m/N).
@@ -157,28 +162,32 @@ impl PreparedPair {
             let beam = match settings.evaluation {
                 Evaluation::Reference => BeamEvaluator::Reference,
                 Evaluation::Interpolated => {
+                    let fillet = FilletCoefficients::for_gear(settings.fillet, g);
                     let direct = |s: f64| {
-                        beam_compliance(
+                        let alpha1 = pair.force_angle(side, s);
+                        let b = beam_compliance(
                             g,
-                            pair.force_angle(side, s),
+                            alpha1,
                             e_beam,
                             pair.face_width,
                             &GradedGaussLegendre,
-                        )
+                        );
+                        let f = fillet_compliance(
+                            &fillet,
+                            alpha1,
+                            g.fillet_lever(alpha1),
+                            g.root_thickness,
+                            g.youngs_modulus,
+                            pair.face_width,
+                        );
+                        [b.bending, b.shear, b.axial, f]
                     };
-                    let fit = |pick: fn(&BeamCompliance) -> f64| {
-                        Chebyshev::adaptive(
-                            &|s| pick(&direct(s)),
-                            domain.0,
-                            domain.1,
-                            INTERPOLANT_TOLERANCE,
-                        )
-                    };
-                    BeamEvaluator::Interpolated {
-                        bending: fit(|b| b.bending),
-                        shear: fit(|b| b.shear),
-                        axial: fit(|b| b.axial),
-                    }
+                    BeamEvaluator::Interpolated(VectorChebyshev::adaptive(
+                        &direct,
+                        domain.0,
+                        domain.1,
+                        INTERPOLANT_TOLERANCE,
+                    ))
                 }
             };
             let opposite = settings.coupling_side == CouplingSide::Opposite;
@@ -212,7 +221,29 @@ impl PreparedPair {
             gear,
             warnings: Vec::new(),
             domain,
+            coupling_interpolant: None,
         };
+        if settings.coupling && settings.evaluation == Evaluation::Interpolated {
+            let (lo, hi) = (domain.0, domain.1 - out.pair.base_pitch);
+            if hi > lo {
+                let pb = out.pair.base_pitch;
+                let direct = |s: f64| {
+                    let c = out.direct_adjacent_coupling(s, s + pb);
+                    [
+                        c.pinion_at_earlier,
+                        c.pinion_at_later,
+                        c.gear_at_earlier,
+                        c.gear_at_later,
+                    ]
+                };
+                out.coupling_interpolant = Some(VectorChebyshev::adaptive(
+                    &direct,
+                    lo,
+                    hi,
+                    INTERPOLANT_TOLERANCE,
+                ));
+            }
+        }
         out.warnings = out.collect_warnings();
         out
     }
@@ -299,11 +330,7 @@ impl PreparedPair {
     /// Degree of the beam interpolants of one gear (bending, shear, axial); None in reference mode.
     pub fn interpolant_degrees(&self, side: Side) -> Option<[usize; 3]> {
         match &self.prepared(side).beam {
-            BeamEvaluator::Interpolated {
-                bending,
-                shear,
-                axial,
-            } => Some([bending.degree(), shear.degree(), axial.degree()]),
+            BeamEvaluator::Interpolated(c) => Some([c.degree(); 3]),
             BeamEvaluator::Reference => None,
         }
     }
@@ -319,47 +346,70 @@ impl PreparedPair {
     #[inline]
     pub fn tooth_compliance(&self, side: Side, s: f64) -> ToothCompliance {
         let pg = self.prepared(side);
-        let g = self.pair.gear_on(side);
-        let alpha1 = self.pair.force_angle(side, s);
-        let beam = match &pg.beam {
-            BeamEvaluator::Interpolated {
-                bending,
-                shear,
-                axial,
-            } => {
-                let x = s.clamp(self.domain.0, self.domain.1);
-                BeamCompliance {
-                    bending: bending.eval(x),
-                    shear: shear.eval(x),
-                    axial: axial.eval(x),
+        match &pg.beam {
+            BeamEvaluator::Interpolated(c) => {
+                let [bending, shear, axial, fillet] = c.eval(s.clamp(self.domain.0, self.domain.1));
+                ToothCompliance {
+                    beam: BeamCompliance {
+                        bending,
+                        shear,
+                        axial,
+                    },
+                    fillet,
                 }
             }
-            BeamEvaluator::Reference => beam_compliance(
-                g,
-                alpha1,
-                pg.e_beam,
-                self.pair.face_width,
-                &AdaptiveGaussKronrod::default(),
-            ),
-        };
-        let fillet = fillet_compliance(
-            &pg.fillet,
-            alpha1,
-            g.fillet_lever(alpha1),
-            g.root_thickness,
-            g.youngs_modulus,
-            self.pair.face_width,
-        );
-        ToothCompliance { beam, fillet }
+            BeamEvaluator::Reference => {
+                let g = self.pair.gear_on(side);
+                let alpha1 = self.pair.force_angle(side, s);
+                let beam = beam_compliance(
+                    g,
+                    alpha1,
+                    pg.e_beam,
+                    self.pair.face_width,
+                    &AdaptiveGaussKronrod::default(),
+                );
+                let fillet = fillet_compliance(
+                    &pg.fillet,
+                    alpha1,
+                    g.fillet_lever(alpha1),
+                    g.root_thickness,
+                    g.youngs_modulus,
+                    self.pair.face_width,
+                );
+                ToothCompliance { beam, fillet }
+            }
+        }
+    }
+
+    /// Coupling between adjacent pairs in the sweep (the later pair one base pitch further):
+    /// interpolated when prepared, direct otherwise.
+    #[inline]
+    fn sweep_adjacent_coupling(&self, s_earlier: f64) -> AdjacentCoupling {
+        match &self.coupling_interpolant {
+            Some(c) => {
+                let (lo, hi) = c.domain();
+                let [pe, pl, ge, gl] = c.eval(s_earlier.clamp(lo, hi));
+                AdjacentCoupling {
+                    pinion_at_earlier: pe,
+                    pinion_at_later: pl,
+                    gear_at_earlier: ge,
+                    gear_at_later: gl,
+                }
+            }
+            None => self.adjacent_coupling(s_earlier, s_earlier + self.pair.base_pitch),
+        }
     }
 
     /// Coupling compliances between the teeth of adjacent pairs at s_earlier < s_later
     /// (MODEL.md §5); zero when coupling is off.
-    #[inline]
     pub fn adjacent_coupling(&self, s_earlier: f64, s_later: f64) -> AdjacentCoupling {
         if !self.settings.coupling {
             return AdjacentCoupling::default();
         }
+        self.direct_adjacent_coupling(s_earlier, s_later)
+    }
+
+    fn direct_adjacent_coupling(&self, s_earlier: f64, s_later: f64) -> AdjacentCoupling {
         let w = self.pair.face_width;
         let one = |side: Side| {
             let pg = self.prepared(side);
@@ -440,7 +490,7 @@ impl PreparedPair {
             problem.deviation[k] = ep + eg + epe;
         }
         for k in 0..n.saturating_sub(1) {
-            let c = self.adjacent_coupling(s[k], s[k + 1]);
+            let c = self.sweep_adjacent_coupling(s[k]);
             problem.coupling[k][k + 1] = c.pinion_at_earlier + c.gear_at_earlier;
             problem.coupling[k + 1][k] = c.pinion_at_later + c.gear_at_later;
             pairs[k].coupling_next = Some((c.pinion_at_earlier, c.gear_at_earlier));

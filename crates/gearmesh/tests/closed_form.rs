@@ -190,3 +190,49 @@ fn engine_double_contact_matches_eq19() {
             < 1e-10
     );
 }
+
+/// The specialised one- and two-pair solvers against the general active-set Newton solver on
+/// random problems (linear and nonlinear, with and without coupling, open and loaded pairs):
+/// both are converged to SOLVE_TOLERANCE, so they agree to 1e-9 relative.
+#[test]
+fn fast_paths_equal_the_general_solver() {
+    let mut x: u64 = 0x1234_5678_9abc_def1;
+    let mut rnd = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut both_loaded = 0;
+    let mut one_open = 0;
+    for case in 0..2000 {
+        let kappa = if case % 2 == 0 { 0.9 } else { 1.0 };
+        let c_h = if kappa == 1.0 { 2.8e-10 } else { 1.2e-8 };
+        let n = 1 + case % 2;
+        let mut p = two_pair_problem(
+            [2e-9 + 4e-9 * rnd(), 2e-9 + 4e-9 * rnd()],
+            if case % 3 == 0 { 0.0 } else { 1.8e-9 * rnd() },
+            if case % 3 == 0 { 0.0 } else { 1.8e-9 * rnd() },
+            [20e-6 * rnd() - 5e-6, 20e-6 * rnd() - 5e-6],
+            c_h,
+            10f64.powf(1.0 + 3.5 * rnd()),
+        );
+        p.kappa = kappa;
+        p.n = n;
+        let fast = p.solve().unwrap();
+        let slow = p.solve_general().unwrap();
+        for i in 0..n {
+            assert!((fast.forces[i] - slow.forces[i]).abs() <= 1e-9 * p.force, "case {case}: F{i}");
+            assert_eq!(fast.loaded[i], slow.loaded[i], "case {case}: loaded {i}");
+        }
+        assert!((fast.lste - slow.lste).abs() <= 1e-9 * slow.lste.abs().max(1e-9), "case {case}: δ");
+        if n == 2 {
+            if fast.loaded_count() == 2 {
+                both_loaded += 1;
+            } else {
+                one_open += 1;
+            }
+        }
+    }
+    assert!(both_loaded > 100 && one_open > 100, "{both_loaded} / {one_open}");
+}

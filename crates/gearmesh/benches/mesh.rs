@@ -1,0 +1,96 @@
+//! Criterion benchmarks of issue 5 (see BENCHMARKS.md for the numbers and the command).
+//!
+//! Case: the paper's Table 1 pair with everything on — nonlinear contact, coupling, radial tip
+//! relief Cn = 0.6, Ln = 0.5 on both gears, the Eq. 23 profile error — 1000 positions per cycle.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use gearmesh::deviations::PreparedDeviations;
+use gearmesh::mesh_cycle::{for_each_position, Sweep};
+use gearmesh::spec::{HarmonicSpec, ProfileErrorSpec, TipReliefSpec};
+use gearmesh::{Analysis, InputSpec};
+use std::hint::black_box;
+
+/// The benchmark case of issue 5.
+pub fn everything_on() -> InputSpec {
+    let mut s = InputSpec::paper_table1();
+    let r = TipReliefSpec {
+        amplitude_um: 12.0,
+        length_mm: 0.3,
+        ..Default::default()
+    };
+    s.pinion.tip_relief = Some(r.clone());
+    s.gear.tip_relief = Some(r);
+    s.profile_error = Some(ProfileErrorSpec {
+        harmonics: [(2, 3.0, 0.25), (4, 2.0, 0.5), (8, 1.5, 1.0)]
+            .map(|(order, a, p)| HarmonicSpec {
+                order,
+                amplitude_um: a,
+                phase_rad: p * std::f64::consts::PI,
+            })
+            .to_vec(),
+    });
+    s.sweep.positions_per_cycle = 1000;
+    s
+}
+
+fn cycle_sum(
+    analysis: &Analysis,
+    prepared: &gearmesh::PreparedPair,
+    dev: &PreparedDeviations,
+) -> f64 {
+    let mut acc = 0.0;
+    for_each_position(prepared, dev, analysis.force(), &analysis.sweep, |p| {
+        acc += p.result.k_mesh
+    })
+    .unwrap();
+    acc
+}
+
+fn benches(c: &mut Criterion) {
+    let spec = everything_on();
+    let analysis = Analysis::try_from(&spec).unwrap();
+    let mut g = c.benchmark_group("table1_everything_on_1000_positions");
+    g.bench_function("cold: validate + prepare + solve cycle", |b| {
+        b.iter(|| {
+            let a = Analysis::try_from(black_box(&spec)).unwrap();
+            let p = a.prepare();
+            let d = PreparedDeviations::new(&a.pair, &a.deviations);
+            black_box(cycle_sum(&a, &p, &d))
+        })
+    });
+    let prepared = analysis.prepare();
+    g.bench_function("prepare only", |b| b.iter(|| black_box(analysis.prepare())));
+    g.bench_function("warm: new torque and deviations, solve cycle", |b| {
+        let mut k = 0u32;
+        b.iter(|| {
+            k = k.wrapping_add(1);
+            let mut a = analysis.clone();
+            a.torque = 40.0 + f64::from(k % 7);
+            if let Some(r) = a.deviations.pinion_relief.as_mut() {
+                r.amplitude = 12e-6 + 1e-7 * f64::from(k % 5);
+            }
+            let d = PreparedDeviations::new(&a.pair, &a.deviations);
+            black_box(cycle_sum(&a, &prepared, &d))
+        })
+    });
+    g.finish();
+    let mut r = c.benchmark_group("reference_mode_1000_positions");
+    r.sample_size(10);
+    let mut slow = analysis.clone();
+    slow.settings.evaluation = gearmesh::model::Evaluation::Reference;
+    slow.sweep = Sweep {
+        positions_per_cycle: 1000,
+        cycles: 1,
+    };
+    r.bench_function("reference: adaptive quadrature per position", |b| {
+        b.iter(|| {
+            let p = slow.prepare();
+            let d = PreparedDeviations::new(&slow.pair, &slow.deviations);
+            black_box(cycle_sum(&slow, &p, &d))
+        })
+    });
+    r.finish();
+}
+
+criterion_group!(mesh, benches);
+criterion_main!(mesh);
