@@ -348,7 +348,7 @@ impl Problem {
         let (e1, e2) = (self.deviation[0], self.deviation[1]);
         let (f, ch, kappa) = (self.force, self.c_h, self.kappa);
         let d = c1 + c2 - c12 - c21;
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return None;
         }
         let linear = kappa == 1.0;
