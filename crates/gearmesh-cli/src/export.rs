@@ -199,13 +199,15 @@ pub fn geometry_json(prepared: &PreparedPair) -> serde_json::Value {
     })
 }
 
-/// Writes `summary.json`: the summary, the geometry, the settings, the warnings and the input.
+/// Writes `summary.json`: the summary, the geometry, the settings, the warnings (all of them:
+/// [`Analysis::warnings`]) and the input.
 pub fn write_summary_json<W: Write>(
     w: W,
     analysis: &Analysis,
     prepared: &PreparedPair,
     summary: &Summary,
     input: &gearmesh::InputSpec,
+    warnings: &[gearmesh::Warning],
 ) -> serde_json::Result<()> {
     let mut v = serde_json::to_value(summary)?;
     let obj = v.as_object_mut().expect("summary is an object");
@@ -214,10 +216,7 @@ pub fn write_summary_json<W: Write>(
     obj.insert("positions".into(), serde_json::json!(analysis.sweep.len()));
     obj.insert("settings".into(), serde_json::to_value(analysis.settings)?);
     obj.insert("geometry".into(), geometry_json(prepared));
-    obj.insert(
-        "warnings".into(),
-        serde_json::to_value(prepared.warnings())?,
-    );
+    obj.insert("warnings".into(), serde_json::to_value(warnings)?);
     obj.insert("input".into(), serde_json::to_value(input)?);
     obj.insert(
         "gearmesh_version".into(),

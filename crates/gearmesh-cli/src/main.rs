@@ -98,6 +98,7 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     }
     mesh.finish().context("writing mesh.csv")?;
     comps.finish().context("writing components.csv")?;
+    let warnings = analysis.warnings(&prepared, &summary);
     let summary = summary.finish();
     export::write_summary_json(
         staging.create("summary.json")?,
@@ -105,10 +106,11 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
         &prepared,
         &summary,
         &spec,
+        &warnings,
     )
     .context("writing summary.json")?;
     staging.commit()?;
-    for w in prepared.warnings() {
+    for w in &warnings {
         eprintln!("warning: {}", w.message);
     }
     if !args.quiet {

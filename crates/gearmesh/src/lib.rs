@@ -38,6 +38,7 @@ pub mod numerics;
 pub mod solver;
 pub mod spec;
 pub mod stiffness;
+pub mod validation;
 
 pub use mesh_cycle::{Summary, Sweep, SweepPoint};
 pub use model::{ModelSettings, PreparedPair, Warning};
@@ -63,7 +64,7 @@ pub struct RunResult {
     pub points: Vec<SweepPoint>,
     /// Summary statistics.
     pub summary: Summary,
-    /// Warnings (fitted ranges, coupling adjacency).
+    /// Warnings (fitted ranges, coupling adjacency, input notes, never-loaded pairs).
     pub warnings: Vec<Warning>,
 }
 
@@ -83,11 +84,28 @@ impl Analysis {
         let prepared = self.prepare();
         let dev = PreparedDeviations::new(&self.pair, &self.deviations);
         let points = mesh_cycle::run_sweep(&prepared, &dev, self.force(), &self.sweep)?;
-        let summary = mesh_cycle::summarize(&prepared, &self.sweep, &points);
+        let mut builder = mesh_cycle::SummaryBuilder::new(&prepared, &self.sweep);
+        for p in &points {
+            builder.push(p);
+        }
         Ok(RunResult {
             points,
-            summary,
-            warnings: prepared.warnings().to_vec(),
+            summary: builder.finish(),
+            warnings: self.warnings(&prepared, &builder),
         })
+    }
+
+    /// Every warning of a run, in this order: the prepared pair's (fitted ranges, coupling
+    /// adjacency), the input's ([`Analysis::input_warnings`]) and the sweep's
+    /// ([`mesh_cycle::SummaryBuilder::warnings`]).
+    pub fn warnings(
+        &self,
+        prepared: &PreparedPair,
+        summary: &mesh_cycle::SummaryBuilder,
+    ) -> Vec<Warning> {
+        let mut w = prepared.warnings().to_vec();
+        w.extend(self.input_warnings());
+        w.extend(summary.warnings());
+        w
     }
 }

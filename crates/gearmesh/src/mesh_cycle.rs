@@ -1,8 +1,8 @@
 //! Positions by index, the sweep over mesh cycles, results and summary statistics (MODEL.md §9).
 
 use crate::deviations::PreparedDeviations;
-use crate::model::{PositionResult, PreparedPair};
-use crate::solver::SolveError;
+use crate::model::{PositionResult, PreparedPair, Warning};
+use crate::solver::{SolveError, MAX_PAIRS};
 
 /// Positions of a sweep: θ_i = i·Δθ with Δθ = (2π/z_p)/positions_per_cycle, i = 0 … n·cycles − 1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -209,6 +209,30 @@ pub struct SummaryBuilder {
     first_cycle_lste: Vec<f64>,
     max_residual: f64,
     max_iterations: u32,
+    slots: [SlotTally; MAX_PAIRS],
+}
+
+/// What pair slot k saw over the sweep: how often it was in the zone and loaded, its LOA range
+/// and largest deviation (for the never-loaded warning).
+#[derive(Debug, Clone, Copy)]
+struct SlotTally {
+    present: usize,
+    loaded: usize,
+    s_min: f64,
+    s_max: f64,
+    deviation_max: f64,
+}
+
+impl Default for SlotTally {
+    fn default() -> Self {
+        Self {
+            present: 0,
+            loaded: 0,
+            s_min: f64::INFINITY,
+            s_max: f64::NEG_INFINITY,
+            deviation_max: f64::NEG_INFINITY,
+        }
+    }
 }
 
 /// Harmonics of the mesh order kept in the summary spectra.
@@ -236,6 +260,7 @@ impl SummaryBuilder {
             first_cycle_lste: Vec::with_capacity(sweep.positions_per_cycle),
             max_residual: 0.0,
             max_iterations: 0,
+            slots: [SlotTally::default(); MAX_PAIRS],
         }
     }
 
@@ -264,6 +289,38 @@ impl SummaryBuilder {
         }
         self.max_residual = self.max_residual.max(r.residual);
         self.max_iterations = self.max_iterations.max(r.newton_iterations);
+        for (t, pr) in self.slots.iter_mut().zip(r.pairs()) {
+            t.present += 1;
+            t.loaded += usize::from(pr.loaded);
+            t.s_min = t.s_min.min(pr.s);
+            t.s_max = t.s_max.max(pr.s);
+            t.deviation_max = t.deviation_max.max(pr.deviation());
+        }
+    }
+
+    /// Warnings found over the sweep (code `pair_never_loaded`): a pair slot k that was in the
+    /// theoretical contact zone at some positions but never carried load — its deviation exceeds
+    /// what the deflection closes at this load, so the effective contact ratio is lower than the
+    /// theoretical one. Reported, never hidden.
+    pub fn warnings(&self) -> Vec<Warning> {
+        self.slots
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| t.present > 0 && t.loaded == 0)
+            .map(|(k, t)| Warning {
+                code: "pair_never_loaded",
+                message: format!(
+                    "tooth pair {} (s = {:.4} … {:.4} mm on the line of action, in the contact zone at {} of {} positions) never carries load: its deviation (up to {:.3} µm) is larger than the deflection can close at this load; the effective contact ratio is below {:.4}",
+                    k + 1,
+                    t.s_min * 1e3,
+                    t.s_max * 1e3,
+                    t.present,
+                    self.count,
+                    t.deviation_max * 1e6,
+                    self.contact_ratio
+                ),
+            })
+            .collect()
     }
 
     /// The summary.

@@ -420,6 +420,17 @@ impl std::fmt::Display for Range {
 pub const TEETH_RANGE: (i64, i64) = (6, 10_000);
 /// Limits on positions per cycle.
 pub const POSITIONS_RANGE: (i64, i64) = (2, 100_000_000);
+/// Limit on positions_per_cycle × cycles (a run keeps every position in memory).
+pub const MAX_POSITIONS: i64 = 100_000_000;
+/// Module m (mm): from fine-pitch instrument gears to the largest mill gears. These bounds, like
+/// those below, also keep every derived quantity many decades away from f64 under- and overflow.
+const MODULE_RANGE_MM: Range = Range::closed(0.01, 1000.0);
+/// Face width W (mm).
+const FACE_WIDTH_RANGE_MM: Range = Range::closed(0.001, 100_000.0);
+/// Young's modulus E (MPa): from soft polymers (~100 MPa) to carbides and diamond (~1e6 MPa).
+const YOUNGS_MODULUS_RANGE_MPA: Range = Range::closed(1.0, 1e7);
+/// Torque T0 (N·m).
+const TORQUE_RANGE_NM: Range = Range::closed(1e-6, 1e9);
 
 fn validate_gear(
     c: &mut Collector,
@@ -475,7 +486,7 @@ fn validate_gear(
     let e = c.number(
         &key("youngs_modulus_mpa"),
         g.youngs_modulus_mpa,
-        Range::POSITIVE,
+        YOUNGS_MODULUS_RANGE_MPA,
         "MPa",
     );
     let nu = c.number(
@@ -518,17 +529,8 @@ fn validate_gear(
         );
         ok = false;
     }
-    if gear.tip_half_thickness() <= 0.0 {
-        c.push(
-            key("addendum_coeff"),
-            ha,
-            format!(
-                "gives a pointed tooth (tip thickness {:.4} mm ≤ 0 with profile_shift = {x}); lower the addendum or the shift",
-                2.0 * gear.tip_half_thickness() * 1e3
-            ),
-        );
-        ok = false;
-    }
+    // Undercut and pointed tips (crate::validation, docs/input.md).
+    ok &= crate::validation::check_tooth_form(&mut c.0, name, &gear, m, pa);
     ok.then_some(gear)
 }
 
@@ -678,7 +680,7 @@ impl TryFrom<&InputSpec> for Analysis {
                 c.missing("pair.module_mm", "module in mm");
                 None
             }
-            Some(m) => c.number("pair.module_mm", m, Range::POSITIVE, "mm"),
+            Some(m) => c.number("pair.module_mm", m, MODULE_RANGE_MM, "mm"),
         };
         let pa = c.number(
             "pair.pressure_angle_deg",
@@ -691,7 +693,7 @@ impl TryFrom<&InputSpec> for Analysis {
                 c.missing("pair.face_width_mm", "face width in mm");
                 None
             }
-            Some(w) => c.number("pair.face_width_mm", w, Range::POSITIVE, "mm"),
+            Some(w) => c.number("pair.face_width_mm", w, FACE_WIDTH_RANGE_MM, "mm"),
         };
         let center = spec
             .pair
@@ -703,7 +705,7 @@ impl TryFrom<&InputSpec> for Analysis {
         let torque = c.number(
             "load.torque_nm",
             spec.load.torque_nm,
-            Range::POSITIVE,
+            TORQUE_RANGE_NM,
             "N·m",
         );
         let ppc = spec.sweep.positions_per_cycle;
@@ -722,6 +724,15 @@ impl TryFrom<&InputSpec> for Analysis {
                 "sweep.cycles",
                 spec.sweep.cycles,
                 "must be an integer in [1, 1000000]",
+            );
+        } else if ppc.saturating_mul(spec.sweep.cycles) > MAX_POSITIONS {
+            c.push(
+                "sweep.cycles",
+                spec.sweep.cycles,
+                format!(
+                    "with positions_per_cycle = {ppc} gives {} positions; at most {MAX_POSITIONS} are allowed",
+                    ppc.saturating_mul(spec.sweep.cycles)
+                ),
             );
         }
         let mut harmonics = Vec::new();
@@ -772,6 +783,7 @@ impl TryFrom<&InputSpec> for Analysis {
                 }
                 let pair = GearPair::new(m, pa, w * 1e-3, p, g, a);
                 check_kinematics(&mut c, &pair);
+                crate::validation::check_mesh(&mut c.0, &pair, a.is_some());
                 Some(pair)
             }
             _ => None,
