@@ -17,7 +17,7 @@ use crate::stiffness::foundation::FilletModel;
 use crate::stiffness::hertz::ContactModel;
 
 /// `[pair]`: data common to both gears.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct PairSpec {
     /// Module m (mm). Required.
@@ -28,6 +28,19 @@ pub struct PairSpec {
     pub face_width_mm: Option<f64>,
     /// Operating centre distance a (mm). Default: the zero-backlash distance.
     pub center_distance_mm: Option<f64>,
+}
+
+impl Default for PairSpec {
+    /// The documented defaults: α0 = 20°, everything else unset (a missing `pressure_angle_deg`
+    /// must mean 20°, not 0).
+    fn default() -> Self {
+        Self {
+            module_mm: None,
+            pressure_angle_deg: 20.0,
+            face_width_mm: None,
+            center_distance_mm: None,
+        }
+    }
 }
 
 /// `[pinion.tip_relief]` / `[gear.tip_relief]`.

@@ -119,8 +119,7 @@ pub(crate) fn check_tooth_form(
             format!("{name}.teeth"),
             gear.teeth,
             format!(
-                "undercuts with profile_shift = {x} (need at least {z_min} teeth or profile_shift ≥ {:.3}; undercut-free: x ≥ ha* − z sin²α0/2)",
-                (x_min * 1e3).ceil() / 1e3
+                "undercuts with profile_shift = {x} (need at least {z_min} teeth or profile_shift ≥ {x_min:.3}; undercut-free: x ≥ ha* − z sin²α0/2)"
             ),
         ));
         ok = false;
