@@ -797,6 +797,7 @@ impl TryFrom<&InputSpec> for Analysis {
                 let pair = GearPair::new(m, pa, w * 1e-3, p, g, a);
                 check_kinematics(&mut c, &pair);
                 crate::validation::check_mesh(&mut c.0, &pair, a.is_some());
+                crate::validation::check_fits(&mut c.0, &pair, spec.model.fillet);
                 Some(pair)
             }
             _ => None,

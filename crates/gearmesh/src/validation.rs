@@ -7,9 +7,10 @@
 //! [`crate::spec`] calls them from `TryFrom<&InputSpec> for Analysis`.
 
 use crate::deviations::{gear_relief_start, pinion_relief_start, TipRelief};
-use crate::geometry::{inv, inv_inverse, Gear, GearPair};
+use crate::geometry::{inv, inv_inverse, Gear, GearPair, Side};
 use crate::model::Warning;
 use crate::spec::{Analysis, InputProblem};
+use crate::stiffness::foundation::{fillet_compliance, FilletCoefficients, FilletModel};
 
 /// Undercut is ignored when the shift falls short of the undercut-free minimum by less than this
 /// (an undercut depth below 0.01·m, finer than any profile-form tolerance). It admits z = 17 at
@@ -229,6 +230,60 @@ pub(crate) fn check_mesh(
                 g.base_radius.hypot(rho_fg) * 1e3
             ),
         ));
+    }
+}
+
+/// Points along the path of contact at which the fillet-foundation fit is checked for a
+/// positive compliance (Eq. 5 is a quadratic in u_f/S_f and tan²α1, smooth along the path: 65
+/// points resolve its minimum far better than the sign test needs).
+const FIT_SAMPLES: usize = 65;
+
+/// Checks that the fillet-foundation fit, evaluated (extrapolated, with a warning, outside its
+/// fitted hf and θf range), still gives a positive compliance 1/K_f along the whole path of
+/// contact for each gear. Far outside the fit (many teeth: small θf; a large bore: small hf) the
+/// polynomial of Eq. (5) can turn negative, which no physical tooth has: refused.
+pub(crate) fn check_fits(out: &mut Vec<InputProblem>, pair: &GearPair, fillet: FilletModel) {
+    for side in [Side::Pinion, Side::Gear] {
+        let g = pair.gear_on(side);
+        let c = FilletCoefficients::for_gear(fillet, g);
+        let worst = (0..FIT_SAMPLES)
+            .map(|i| {
+                let s = pair.s_a + (pair.s_e - pair.s_a) * i as f64 / (FIT_SAMPLES - 1) as f64;
+                let a1 = pair.force_angle(side, s);
+                let k = fillet_compliance(
+                    &c,
+                    a1,
+                    g.fillet_lever(a1),
+                    g.root_thickness,
+                    g.youngs_modulus,
+                    pair.face_width,
+                );
+                (k, s)
+            })
+            .fold((f64::INFINITY, 0.0), |m, v| {
+                if v.0 < m.0 || v.0.is_nan() {
+                    v
+                } else {
+                    m
+                }
+            });
+        if worst.0.is_nan() || worst.0 <= 0.0 {
+            let name = match side {
+                Side::Pinion => "pinion",
+                Side::Gear => "gear",
+            };
+            out.push(problem(
+                format!("{name}.bore_radius_mm"),
+                g.bore_radius * 1e3,
+                format!(
+                    "with hf = R_f/r_int = {:.4} and θf = {:.5} rad the fillet-foundation fit ({fillet:?}) is extrapolated to a non-positive compliance ({:.4e} m/N at s = {:.4} mm): outside what the model can represent; change the bore, the number of teeth, or model.fillet",
+                    g.hf(),
+                    g.theta_f,
+                    worst.0,
+                    worst.1 * 1e3
+                ),
+            ));
+        }
     }
 }
 

@@ -126,12 +126,32 @@ fn gear_tip_below_the_pinion_form_circle_is_interference() {
     let rho = form_roll_length(&ok.pair.pinion, ok.pair.module, ok.pair.pressure_angle);
     assert!((rho * 1e3 - 0.496_397_033_093_599_4).abs() < 1e-9, "{rho}");
     assert!(ok.pair.s_a > rho);
-    // z = 18/150, x = 0: s_A = 0.28677 mm > ρ_F = 0.15438 mm (Python): accepted.
+    // z = 18/150, x = 0: s_A = 0.28677 mm > ρ_F = 0.15438 mm (Python): no interference. (The
+    // 150-tooth gear needs the Sainsot fit: see `fillet_fit_that_turns_negative_is_refused`.)
     accepted(
         "[pair]\nmodule_mm = 1.0\nface_width_mm = 20.0\n\
          [pinion]\nteeth = 18\nbore_radius_mm = 3.0\n\
-         [gear]\nteeth = 150\nbore_radius_mm = 30.0\n",
+         [gear]\nteeth = 150\nbore_radius_mm = 30.0\n[model]\nfillet = \"sainsot2004\"\n",
     );
+}
+
+#[test]
+fn fillet_fit_that_turns_negative_is_refused() {
+    // z = 150, hf = 2.46, θf = 0.0161 rad: Table A.1 (fitted for 0.04 ≤ θf ≤ 0.08) extrapolates
+    // to a negative fillet compliance; the Sainsot fit (0.01 ≤ θf ≤ 0.12) stays positive.
+    let text = "[pair]\nmodule_mm = 1.0\nface_width_mm = 20.0\n\
+                [pinion]\nteeth = 18\nbore_radius_mm = 3.0\n\
+                [gear]\nteeth = 150\nbore_radius_mm = 30.0\n";
+    let p = errors(text);
+    let b = find(&p, "gear.bore_radius_mm");
+    assert!(
+        b.message.contains("non-positive compliance"),
+        "{}",
+        b.message
+    );
+    assert!(!p.iter().any(|p| p.key.starts_with("pinion")));
+    // The Table 1 gear at the same hf is far inside the fit and accepted.
+    accepted(&table1_with("", "", "", ""));
 }
 
 #[test]
