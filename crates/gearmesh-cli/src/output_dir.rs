@@ -1,7 +1,8 @@
 //! Results are written into a fresh staging folder beside the target and renamed into place
 //! only when complete, so a failing or interrupted run never leaves partial results. An existing
 //! target is replaced only if it is an earlier gearmesh result (it holds `summary.json`) or empty;
-//! anything else is refused.
+//! anything else is refused. A run killed before it could clean up leaves its hidden staging
+//! folder `.{name}.partial-{pid}`; the next run into the same target removes it.
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -20,6 +21,32 @@ fn is_replaceable(dir: &Path) -> Result<bool> {
     let mut entries =
         std::fs::read_dir(dir).with_context(|| format!("cannot read {}", dir.display()))?;
     Ok(dir.join("summary.json").is_file() || entries.next().is_none())
+}
+
+/// Removes staging folders `.{name}.partial-{pid}` left by runs that were killed (their process
+/// no longer exists). Where process liveness cannot be checked (no `/proc`), nothing is removed.
+fn remove_stale_partials(parent: &Path, name: &str) {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return;
+    }
+    let prefix = format!(".{name}.partial-");
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let file_name = e.file_name();
+        let Some(pid) = file_name
+            .to_str()
+            .and_then(|n| n.strip_prefix(&prefix))
+            .and_then(|p| p.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        if pid != std::process::id() && !proc.join(pid.to_string()).exists() {
+            std::fs::remove_dir_all(e.path()).ok();
+        }
+    }
 }
 
 impl Staging {
@@ -49,6 +76,7 @@ impl Staging {
             || "gearmesh-out".into(),
             |n| n.to_string_lossy().into_owned(),
         );
+        remove_stale_partials(&parent, &name);
         let dir = parent.join(format!(".{name}.partial-{}", std::process::id()));
         if dir.exists() {
             std::fs::remove_dir_all(&dir).ok();
