@@ -13,7 +13,7 @@
 //! | `near_valid_designs_reach_the_engine` | 500 | at least 20 % of `near_valid_designs` inputs are accepted and run (measured: 178 of 500) |
 //! | `corpus` | every file in `tests/data/fuzz_corpus/` | regression inputs; `ok_*` must be accepted and run, `err_*` refused |
 //!
-//! The whole file runs in a few seconds at the test profile.
+//! The whole file runs in about 2.5 s at the test profile (measured 2.4 s).
 
 use std::path::Path;
 

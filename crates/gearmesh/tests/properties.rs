@@ -9,11 +9,11 @@
 //!
 //! | test | random designs | what it checks |
 //! |---|---|---|
-//! | `invariants_hold_at_every_position` | 256 (× 60 positions) | no NaN/inf anywhere; Σ F_k = F; complementarity of every pair; Lsr_k ∈ [0, 1], Σ = 1; K_mesh > 0; NSTE < LSTE; summary finite |
-//! | `results_are_continuous_in_angle` | 128 (× 8 angles) | no jump except at contact entry and exit |
+//! | `invariants_hold_at_every_position` | 512 (× 60 positions) | no NaN/inf anywhere; Σ F_k = F; complementarity of every pair; Lsr_k ∈ [0, 1], Σ = 1; K_mesh > 0; NSTE < LSTE; summary finite |
+//! | `results_are_continuous_in_angle` | 256 (× 8 angles) | no jump except at contact entry and exit |
 //! | `the_jump_check_sees_contact_exit` | 1 | the continuity check does fire at a real jump |
-//! | `swapping_the_driver_of_equal_gears_mirrors_the_cycle` | 128 (× 8 angles) | K_mesh, LSTE, NSTE, forces equal at the mirrored angle |
-//! | `scaling_every_length_scales_k_mesh` | 96 (× 24 positions) | K_mesh(λ·lengths) = λ·K_mesh |
+//! | `swapping_the_driver_of_equal_gears_mirrors_the_cycle` | 256 (× 8 angles) | K_mesh, LSTE, NSTE, forces equal at the mirrored angle |
+//! | `scaling_every_length_scales_k_mesh` | 128 (× 24 positions) | K_mesh(λ·lengths) = λ·K_mesh |
 //! | `accepted_fraction` | 1000 | at least half of the random designs are accepted (measured: 69–71 % over four seeds) |
 //!
 //! "Random designs" counts accepted designs: proptest rejects refused ones and draws again.
@@ -31,7 +31,8 @@
 //!   (built on mirrored or scaled nodes, agreeing with the quadrature to ≤ 1e-9 by the engine's
 //!   own tests, ~1e-13 in practice) and round-off.
 //!
-//! The whole file runs in about ten seconds at the test profile (opt-level 2).
+//! The whole file runs in about 7 s at the test profile (opt-level 2; measured 6.7 s on the
+//! shared 2-core development machine).
 
 use gearmesh::deviations::{LengthMeasure, PreparedDeviations, ReliefShape};
 use gearmesh::model::PositionResult;
@@ -43,12 +44,12 @@ use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
 
 /// Random designs per property, and what each runs on (see the table above).
-const INVARIANT_DESIGNS: u32 = 256;
+const INVARIANT_DESIGNS: u32 = 512;
 const INVARIANT_POSITIONS: i64 = 60;
-const CONTINUITY_DESIGNS: u32 = 128;
-const MIRROR_DESIGNS: u32 = 128;
+const CONTINUITY_DESIGNS: u32 = 256;
+const MIRROR_DESIGNS: u32 = 256;
 const ANGLES: usize = 8;
-const SCALING_DESIGNS: u32 = 96;
+const SCALING_DESIGNS: u32 = 128;
 const SCALING_POSITIONS: i64 = 24;
 const FRACTION_DESIGNS: usize = 1000;
 
