@@ -11,7 +11,7 @@
 //! | `known_keys_with_arbitrary_values` | 1500 | a table of random known keys, each with a random value of a random type |
 //! | `near_valid_designs` | 500 | the Table 1 input with 1–4 keys set to values of the right type, mostly near the default, sometimes special (reaches the engine) |
 //! | `near_valid_designs_reach_the_engine` | 500 | at least 20 % of `near_valid_designs` inputs are accepted and run (measured: 178 of 500) |
-//! | `corpus` | every file in `tests/data/fuzz_corpus/` | regression inputs; `ok_*` must be accepted and run, `err_*` refused |
+//! | `corpus` | every file in `tests/data/fuzz_corpus/` | regression inputs; `ok_*` must be accepted and run, `err_*` refused (naming the key of an `# expect-key:` first line) |
 //!
 //! The whole file runs in about 2.5 s at the test profile (measured 2.4 s).
 
@@ -396,6 +396,17 @@ fn corpus() {
         } else if name.starts_with("err_") {
             let e = outcome.expect_err(&name);
             well_formed(&e);
+            // `# expect-key: K` on the first line: one of the problems names K.
+            if let Some(key) = text
+                .lines()
+                .next()
+                .and_then(|l| l.strip_prefix("# expect-key: "))
+            {
+                assert!(
+                    e.problems.iter().any(|p| p.key == key.trim()),
+                    "{name}: no problem for {key}: {e}"
+                );
+            }
         } else {
             panic!("corpus file {name} must start with ok_ or err_");
         }

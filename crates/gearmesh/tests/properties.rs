@@ -463,6 +463,19 @@ fn the_jump_check_sees_contact_exit() {
         200.0 * step,
     );
     assert!(found.is_some());
+    // …and it is a real jump of K_mesh (the exiting pair carried load), far above JUMP.
+    let before = prepared
+        .evaluate(exit - 100.0 * step, &dev, a.force())
+        .unwrap();
+    let after = prepared
+        .evaluate(exit + 100.0 * step, &dev, a.force())
+        .unwrap();
+    assert!(
+        before.k_mesh / after.k_mesh - 1.0 > 0.2,
+        "{} → {}",
+        before.k_mesh,
+        after.k_mesh
+    );
     assert!(jump(&prepared, &dev, a.force(), 0.0, 0.5 * exit, step).is_none());
 }
 
