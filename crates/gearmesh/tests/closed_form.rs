@@ -222,10 +222,16 @@ fn fast_paths_equal_the_general_solver() {
         let fast = p.solve().unwrap();
         let slow = p.solve_general().unwrap();
         for i in 0..n {
-            assert!((fast.forces[i] - slow.forces[i]).abs() <= 1e-9 * p.force, "case {case}: F{i}");
+            assert!(
+                (fast.forces[i] - slow.forces[i]).abs() <= 1e-9 * p.force,
+                "case {case}: F{i}"
+            );
             assert_eq!(fast.loaded[i], slow.loaded[i], "case {case}: loaded {i}");
         }
-        assert!((fast.lste - slow.lste).abs() <= 1e-9 * slow.lste.abs().max(1e-9), "case {case}: δ");
+        assert!(
+            (fast.lste - slow.lste).abs() <= 1e-9 * slow.lste.abs().max(1e-9),
+            "case {case}: δ"
+        );
         if n == 2 {
             if fast.loaded_count() == 2 {
                 both_loaded += 1;
@@ -234,5 +240,8 @@ fn fast_paths_equal_the_general_solver() {
             }
         }
     }
-    assert!(both_loaded > 100 && one_open > 100, "{both_loaded} / {one_open}");
+    assert!(
+        both_loaded > 100 && one_open > 100,
+        "{both_loaded} / {one_open}"
+    );
 }
