@@ -3,6 +3,7 @@
 //! Exit codes: 0 success, 2 invalid input, 1 any other failure.
 
 mod export;
+mod outline;
 mod output_dir;
 
 use std::path::{Path, PathBuf};
@@ -29,6 +30,26 @@ struct Cli {
 enum Command {
     /// Solve the mesh over the sweep and write mesh.csv, components.csv and summary.json.
     Run(RunArgs),
+    /// Write the modelled tooth outline of each gear (CSV and an SVG drawing with its root,
+    /// base and form circles) into a folder.
+    ToothOutline(ToothOutlineArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct ToothOutlineArgs {
+    /// Input file (TOML); without it, the built-in Table 1 case.
+    config: Option<PathBuf>,
+    /// Folder to write pinion_tooth.{csv,svg} and gear_tooth.{csv,svg} into.
+    #[arg(long, short, default_value = "gearmesh-tooth")]
+    out: PathBuf,
+}
+
+fn tooth_outline(args: &ToothOutlineArgs) -> Result<(), Failure> {
+    let (_, analysis) = load(args.config.as_deref())?;
+    for path in outline::write_tooth_outlines(&analysis, &args.out)? {
+        println!("wrote {}", path.display());
+    }
+    Ok(())
 }
 
 #[derive(Debug, clap::Args)]
@@ -130,6 +151,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(args) => run(args),
+        Command::ToothOutline(args) => tooth_outline(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

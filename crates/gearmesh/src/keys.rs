@@ -34,6 +34,9 @@ pub const KEYS: &[KeyDoc] = &[
     KeyDoc { path: "{gear}.profile_deviation.roll_mm", default: "none", doc: "measured chart abscissa: roll length of this gear (mm), ascending" },
     KeyDoc { path: "{gear}.profile_deviation.radius_mm", default: "none", doc: "alternative abscissa: radius (mm), ascending" },
     KeyDoc { path: "{gear}.profile_deviation.deviation_um", default: "none", doc: "measured deviation (µm, + = material removed), linearly interpolated" },
+    KeyDoc { path: "{gear}.rack.addendum_coeff", default: "1.0", doc: "generated tooth form only: basic-rack addendum h_aP/m (the rack's root line, R + (h_aP/m + x)m, must clear the tip)" },
+    KeyDoc { path: "{gear}.rack.dedendum_coeff", default: "1.25", doc: "generated tooth form only: basic-rack dedendum h_fP/m; root circle R_f = R − (h_fP/m − x)m (replaces tip_clearance_coeff)" },
+    KeyDoc { path: "{gear}.rack.tip_radius_coeff", default: "0.38", doc: "generated tooth form only: cutting-rack tip radius ρ/m (ISO 53 profile A: 0.38); pressure angle = pair.pressure_angle_deg" },
     KeyDoc { path: "profile_error.harmonics", default: "[]", doc: "Eq. 23 harmonics: [{ order, amplitude_um, phase_rad }], per tooth pair" },
     KeyDoc { path: "load.torque_nm", default: "40.0", doc: "torque on the pinion T0 (N·m)" },
     KeyDoc { path: "model.contact", default: "\"nonlinear\"", doc: "contact law: \"nonlinear\" (δ = C_h F^0.9) | \"linear\"" },
@@ -42,6 +45,7 @@ pub const KEYS: &[KeyDoc] = &[
     KeyDoc { path: "model.tooth_modulus", default: "\"E\"", doc: "beam-term modulus: \"E\" | \"plane_strain\" (E/(1−ν²))" },
     KeyDoc { path: "model.coupling_side", default: "\"opposite\"", doc: "which neighbour Xie's tooth 2 is: \"opposite\" | \"loaded_flank\"" },
     KeyDoc { path: "model.evaluation", default: "\"interpolated\"", doc: "beam integrals: \"interpolated\" (fast) | \"reference\" (adaptive quadrature per position)" },
+    KeyDoc { path: "model.tooth_form", default: "\"chen_shao\"", doc: "tooth model: \"chen_shao\" (the paper: straight root below the base circle) | \"generated\" (rack-generated involute + trochoidal fillet, MODEL.md §12; undercut is an error)" },
     KeyDoc { path: "sweep.positions_per_cycle", default: "360", doc: "positions per mesh cycle" },
     KeyDoc { path: "sweep.cycles", default: "1", doc: "number of mesh cycles" },
 ];

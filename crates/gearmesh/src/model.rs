@@ -6,11 +6,12 @@ use crate::geometry::{GearPair, Side};
 use crate::numerics::chebyshev::Chebyshev;
 use crate::numerics::quadrature::{AdaptiveGaussKronrod, GradedGaussLegendre};
 use crate::solver::{Problem, SolveError, MAX_PAIRS};
-use crate::stiffness::beam::{beam_compliance, BeamCompliance};
+use crate::stiffness::beam::BeamCompliance;
 use crate::stiffness::coupling::{
     adjacent_pair_coupling, CouplingCoefficients, CouplingSide, ToothLoad,
 };
 use crate::stiffness::foundation::{fillet_compliance, FilletCoefficients, FilletModel};
+use crate::stiffness::generated::tooth_beam_compliance;
 use crate::stiffness::hertz::{ContactLaw, ContactModel};
 
 /// Modulus used in the three beam terms (MODEL.md §3, setting `tooth_modulus`).
@@ -158,7 +159,7 @@ impl PreparedPair {
                 Evaluation::Reference => BeamEvaluator::Reference,
                 Evaluation::Interpolated => {
                     let direct = |s: f64| {
-                        beam_compliance(
+                        tooth_beam_compliance(
                             g,
                             pair.force_angle(side, s),
                             e_beam,
@@ -334,7 +335,7 @@ impl PreparedPair {
                     axial: axial.eval(x),
                 }
             }
-            BeamEvaluator::Reference => beam_compliance(
+            BeamEvaluator::Reference => tooth_beam_compliance(
                 g,
                 alpha1,
                 pg.e_beam,

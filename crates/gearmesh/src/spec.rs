@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::deviations::{
     Deviations, Harmonic, LengthMeasure, ProfileTable, ReliefShape, TipRelief,
 };
-use crate::geometry::{Gear, GearBlank, GearPair, Side};
+use crate::geometry::{Gear, GearBlank, GearPair, RackProfile, Side, ToothForm, ToothFormProblem};
 use crate::mesh_cycle::Sweep;
 use crate::model::{Evaluation, ModelSettings, ToothModulus};
 use crate::solver::MAX_PAIRS;
@@ -67,6 +67,30 @@ pub struct ProfileDeviationSpec {
     pub deviation_um: Vec<f64>,
 }
 
+/// `[pinion.rack]` / `[gear.rack]`: the basic rack of the generated tooth form (MODEL.md §12),
+/// in units of the module; ISO 53 profile A by default. The pressure angle is the pair's α0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RackSpec {
+    /// Basic-rack addendum h_aP/m. Default 1.
+    pub addendum_coeff: f64,
+    /// Basic-rack dedendum h_fP/m (gives the root circle). Default 1.25.
+    pub dedendum_coeff: f64,
+    /// Cutting-rack tip radius ρ/m. Default 0.38.
+    pub tip_radius_coeff: f64,
+}
+
+impl Default for RackSpec {
+    fn default() -> Self {
+        let r = RackProfile::ISO53_A;
+        Self {
+            addendum_coeff: r.addendum_coeff,
+            dedendum_coeff: r.dedendum_coeff,
+            tip_radius_coeff: r.tip_radius_coeff,
+        }
+    }
+}
+
 /// `[pinion]` / `[gear]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -89,6 +113,9 @@ pub struct GearSpec {
     pub tip_relief: Option<TipReliefSpec>,
     /// Optional measured deviation.
     pub profile_deviation: Option<ProfileDeviationSpec>,
+    /// The basic rack (only with `model.tooth_form = "generated"`; ISO 53 A when absent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rack: Option<RackSpec>,
 }
 
 impl Default for GearSpec {
@@ -103,6 +130,7 @@ impl Default for GearSpec {
             poisson_ratio: 0.3,
             tip_relief: None,
             profile_deviation: None,
+            rack: None,
         }
     }
 }
@@ -158,6 +186,8 @@ pub struct ModelSpec {
     pub coupling_side: CouplingSide,
     /// "interpolated" (default) | "reference".
     pub evaluation: Evaluation,
+    /// "chen_shao" (default, the paper's tooth) | "generated" (rack-generated, MODEL.md §12).
+    pub tooth_form: ToothForm,
 }
 
 impl Default for ModelSpec {
@@ -169,6 +199,7 @@ impl Default for ModelSpec {
             tooth_modulus: ToothModulus::E,
             coupling_side: CouplingSide::Opposite,
             evaluation: Evaluation::Interpolated,
+            tooth_form: ToothForm::ChenShao,
         }
     }
 }
@@ -698,8 +729,15 @@ impl TryFrom<&InputSpec> for Analysis {
             .center_distance_mm
             .map(|a| c.number("pair.center_distance_mm", a, Range::POSITIVE, "mm"));
         let (module, pa) = (module.map(|m| m * 1e-3), pa.map(f64::to_radians));
-        let pinion = validate_gear(&mut c, "pinion", &spec.pinion, module, pa);
-        let gear = validate_gear(&mut c, "gear", &spec.gear, module, pa);
+        let form = spec.model.tooth_form;
+        let (pinion_spec, gear_spec) = (
+            rack_gear_spec(&mut c, "pinion", &spec.pinion, form, pa),
+            rack_gear_spec(&mut c, "gear", &spec.gear, form, pa),
+        );
+        let pinion = validate_gear(&mut c, "pinion", &pinion_spec.0, module, pa);
+        let gear = validate_gear(&mut c, "gear", &gear_spec.0, module, pa);
+        let pinion = generate_gear(&mut c, "pinion", pinion, pinion_spec.1, module, pa);
+        let gear = generate_gear(&mut c, "gear", gear, gear_spec.1, module, pa);
         let torque = c.number(
             "load.torque_nm",
             spec.load.torque_nm,
@@ -772,6 +810,7 @@ impl TryFrom<&InputSpec> for Analysis {
                 }
                 let pair = GearPair::new(m, pa, w * 1e-3, p, g, a);
                 check_kinematics(&mut c, &pair);
+                check_form_circles(&mut c, &pair);
                 Some(pair)
             }
             _ => None,
@@ -910,5 +949,179 @@ impl Analysis {
     /// Parses and validates TOML text.
     pub fn from_toml(text: &str) -> Result<Self, InputError> {
         Self::try_from(&parse_toml(text)?)
+    }
+}
+
+/// `model.tooth_form` and `[{gear}.rack]` (MODEL.md §12). Returns the gear spec to validate (for
+/// the generated form with its `tip_clearance_coeff` replaced by the rack's h_fP/m − ha*, so
+/// the root-circle checks of `validate_gear` see the generated root circle) and the rack to
+/// generate with (None for the paper's form or an invalid rack).
+fn rack_gear_spec(
+    c: &mut Collector,
+    name: &str,
+    g: &GearSpec,
+    form: ToothForm,
+    pa: Option<f64>,
+) -> (GearSpec, Option<RackProfile>) {
+    let key = |k: &str| format!("{name}.rack.{k}");
+    if form == ToothForm::ChenShao {
+        if g.rack.is_some() {
+            c.push(
+                format!("{name}.rack"),
+                "",
+                "is used only with model.tooth_form = \"generated\" (the paper's tooth form takes its root circle from tip_clearance_coeff)",
+            );
+        }
+        return (g.clone(), None);
+    }
+    let r = g.rack.clone().unwrap_or_default();
+    let ha = c.number(
+        &key("addendum_coeff"),
+        r.addendum_coeff,
+        Range::left_open(0.0, 2.0),
+        "",
+    );
+    let hf = c.number(
+        &key("dedendum_coeff"),
+        r.dedendum_coeff,
+        Range::left_open(0.0, 3.0),
+        "",
+    );
+    let rho = c.number(
+        &key("tip_radius_coeff"),
+        r.tip_radius_coeff,
+        Range::closed(0.0, 1.0),
+        "",
+    );
+    let (Some(ha), Some(hf), Some(rho)) = (ha, hf, rho) else {
+        return (g.clone(), None);
+    };
+    let rack = RackProfile {
+        addendum_coeff: ha,
+        dedendum_coeff: hf,
+        tip_radius_coeff: rho,
+    };
+    let mut ok = true;
+    if let Some(pa) = pa {
+        let max = rack.max_tip_radius_coeff(pa);
+        if rho > max {
+            c.push(
+                key("tip_radius_coeff"),
+                rho,
+                format!("must be at most {max:.4} for dedendum_coeff = {hf} (larger tip circles of one rack tooth overlap)"),
+            );
+            ok = false;
+        }
+    }
+    if g.addendum_coeff > ha {
+        c.push(
+            format!("{name}.addendum_coeff"),
+            g.addendum_coeff,
+            format!("exceeds the rack's addendum {name}.rack.addendum_coeff = {ha}: the rack's root line would cut the tip (generated tooth form)"),
+        );
+        ok = false;
+    }
+    let clearance = hf - g.addendum_coeff;
+    if !(0.0..=1.0).contains(&clearance) {
+        c.push(
+            key("dedendum_coeff"),
+            hf,
+            format!("must lie between {name}.addendum_coeff and addendum_coeff + 1 (the root clearance h_fP/m − ha* must be in [0, 1])"),
+        );
+        ok = false;
+    }
+    let default_clearance = GearSpec::default().tip_clearance_coeff;
+    if g.tip_clearance_coeff != default_clearance
+        && (g.tip_clearance_coeff - clearance).abs() > 1e-12
+    {
+        c.push(
+            format!("{name}.tip_clearance_coeff"),
+            g.tip_clearance_coeff,
+            format!("is not used with model.tooth_form = \"generated\" (the root circle comes from {name}.rack.dedendum_coeff); remove it or make dedendum_coeff = addendum_coeff + tip_clearance_coeff"),
+        );
+        ok = false;
+    }
+    if !ok {
+        return (g.clone(), None);
+    }
+    let mut eff = g.clone();
+    eff.tip_clearance_coeff = clearance;
+    (eff, Some(rack))
+}
+
+/// Rebuilds a validated gear with the generated tooth form and reports its problems
+/// (undercut, degenerate rack) as input errors.
+fn generate_gear(
+    c: &mut Collector,
+    name: &str,
+    gear: Option<Gear>,
+    rack: Option<RackProfile>,
+    module: Option<f64>,
+    pa: Option<f64>,
+) -> Option<Gear> {
+    let (Some(gear), Some(rack), Some(m), Some(pa)) = (gear.clone(), rack, module, pa) else {
+        return gear;
+    };
+    let blank = GearBlank {
+        teeth: gear.teeth,
+        profile_shift: gear.profile_shift,
+        addendum_coeff: gear.addendum_coeff,
+        tip_clearance_coeff: gear.tip_clearance_coeff,
+        bore_radius: gear.bore_radius,
+        youngs_modulus: gear.youngs_modulus,
+        poisson_ratio: gear.poisson_ratio,
+    };
+    let generated = Gear::generated(blank, rack, m, pa);
+    let tooth = generated.generated_tooth()?;
+    let problems = tooth.problems();
+    for p in &problems {
+        match *p {
+            ToothFormProblem::Undercut { form_roll, min_profile_shift } => c.push(
+                format!("{name}.profile_shift"),
+                gear.profile_shift,
+                format!(
+                    "with teeth = {} the rack undercuts the tooth (generated tooth form: the rack's tip circle cuts into the involute, form-circle roll length {:.4} mm < 0); use profile_shift ≥ {:.4}",
+                    gear.teeth, form_roll * 1e3, min_profile_shift
+                ),
+            ),
+            ToothFormProblem::TipCentreAbovePitchLine { max_profile_shift } => c.push(
+                format!("{name}.profile_shift"),
+                gear.profile_shift,
+                format!("must be below {max_profile_shift:.4} for this rack (dedendum_coeff − tip_radius_coeff): the rack's tip circle would not cut below the pitch circle"),
+            ),
+            // Already reported on the rack key.
+            ToothFormProblem::TipRadiusTooLarge { .. } => {}
+        }
+    }
+    problems.is_empty().then_some(generated)
+}
+
+/// Generated tooth form: the mating tip must not reach below the form circle, where the
+/// involute ends (involute interference with the fillet).
+fn check_form_circles(c: &mut Collector, pair: &GearPair) {
+    for (side, name, mate) in [
+        (Side::Pinion, "pinion", "gear"),
+        (Side::Gear, "gear", "pinion"),
+    ] {
+        let g = pair.gear_on(side);
+        let Some(t) = g.generated_tooth() else {
+            continue;
+        };
+        let sap = pair.start_of_active_profile(side);
+        if sap < t.form_radius * (1.0 - 1e-12) {
+            c.push(
+                format!("{mate}.addendum_coeff"),
+                pair.gear_on(match side {
+                    Side::Pinion => Side::Gear,
+                    Side::Gear => Side::Pinion,
+                })
+                .addendum_coeff,
+                format!(
+                    "the {mate} tip reaches radius {:.4} mm on the {name}, below its form circle {:.4} mm (involute interference with the generated fillet); reduce {mate}.addendum_coeff or add {name}.profile_shift",
+                    sap * 1e3,
+                    t.form_radius * 1e3
+                ),
+            );
+        }
     }
 }

@@ -3,8 +3,12 @@
 //! Everything here is SI (m, rad) and derived once from the validated input.
 
 mod involute;
+mod tooth_form;
 
 pub use involute::{inv, inv_inverse};
+pub use tooth_form::{
+    tooth_outline, GeneratedTooth, Point, RackProfile, ToothForm, ToothFormProblem, ToothOutline,
+};
 
 use std::f64::consts::PI;
 
@@ -27,6 +31,9 @@ pub enum RootForm {
     /// R_f ≥ R_b: the involute extended down to the root circle, upper limit α5 with
     /// (R_f/R_b)² = 1 + (α2 − α5)².
     ExtendedInvolute { alpha5: f64 },
+    /// The rack-generated tooth (MODEL.md §12, `tooth_form = "generated"`): involute above the
+    /// form circle, the rack's tip-circle envelope below it down to the root circle.
+    Generated(GeneratedTooth),
 }
 
 /// The data that define one gear of the pair (SI).
@@ -145,11 +152,13 @@ impl Gear {
         }
     }
 
-    /// Upper limit of the involute integration variable: α2 (straight root) or α5 (R_f ≥ R_b).
+    /// Upper limit of the involute integration variable: α2 (straight root), α5 (R_f ≥ R_b) or
+    /// α_form (generated form: the involute ends at the form circle).
     pub fn alpha_top(&self) -> f64 {
         match self.root_form {
             RootForm::Straight { .. } => self.alpha2,
             RootForm::ExtendedInvolute { alpha5 } => alpha5,
+            RootForm::Generated(t) => t.alpha_form,
         }
     }
 

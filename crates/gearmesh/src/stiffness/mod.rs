@@ -4,4 +4,5 @@ pub mod beam;
 pub mod coupling;
 pub mod fits;
 pub mod foundation;
+pub mod generated;
 pub mod hertz;
