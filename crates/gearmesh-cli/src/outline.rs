@@ -98,8 +98,9 @@ pub fn outline_svg(outline: &ToothOutline, title: &str) -> String {
     let top = ht * px + 22.0;
     let _ = writeln!(
         s,
-        r##"<text x="10" y="{top:.0}">{} — {form}, z = {}</text>"##,
+        r##"<text x="10" y="{top:.0}">{} — {}, z = {}</text>"##,
         escape(title),
+        escape(form),
         outline.teeth
     );
     let mut lx = 10.0;
@@ -194,6 +195,13 @@ mod tests {
             }
             assert!(svg.contains("pinion &lt;1&gt;"));
             assert!(!svg.contains("NaN") && !svg.contains("inf"));
+            // Every '&' starts an entity (the paper's form is "Chen &amp; Shao").
+            assert_eq!(
+                svg.matches('&').count(),
+                svg.matches("&amp;").count()
+                    + svg.matches("&lt;").count()
+                    + svg.matches("&gt;").count()
+            );
         }
         // The generated form circle is 19.1976 mm for Table 1; the paper's form ends at R_b.
         assert!(outline_svg(&outline(ToothForm::Generated), "p").contains("form circle 19.1976"));
