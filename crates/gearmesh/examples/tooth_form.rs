@@ -46,4 +46,26 @@ fn main() {
     for w in a.prepare().warnings() {
         println!("warning: {}", w.message);
     }
+    // Where the difference comes from: the pinion tooth's compliances (r_int = 6 mm, E).
+    let paper = Analysis::try_from(&InputSpec::paper_table1()).expect("valid input");
+    let (pp, pg) = (paper.prepare(), a.prepare());
+    println!("\n| s on LOA | α1 (rad) | beam paper | beam generated | fillet paper | fillet generated | tooth total gen/paper |");
+    println!("|---|---|---|---|---|---|---|");
+    let side = gearmesh::geometry::Side::Pinion;
+    for (name, s) in [
+        ("s_A", a.pair.s_a),
+        ("mid", 0.5 * (a.pair.s_a + a.pair.s_e)),
+        ("s_E", a.pair.s_e),
+    ] {
+        let (cp, cg) = (pp.tooth_compliance(side, s), pg.tooth_compliance(side, s));
+        println!(
+            "| {name} | {:.4} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {:.4} |",
+            a.pair.force_angle(side, s),
+            cp.beam.total(),
+            cg.beam.total(),
+            cp.fillet,
+            cg.fillet,
+            cg.total() / cp.total()
+        );
+    }
 }

@@ -624,3 +624,31 @@ fn outline_is_closed_symmetric_and_on_the_circles() {
         assert!(rel(a.pair.pinion.alpha2, PI / 80.0 + inv(A0)) < 1e-14);
     }
 }
+
+#[test]
+fn interpolated_and_reference_evaluation_agree_for_the_generated_form() {
+    let mut spec = InputSpec::paper_table1();
+    spec.model.tooth_form = ToothForm::Generated;
+    let a = Analysis::try_from(&spec).unwrap();
+    let fast = PreparedPair::new(a.pair.clone(), ModelSettings::paper());
+    let slow = PreparedPair::new(
+        a.pair.clone(),
+        ModelSettings {
+            evaluation: gearmesh::model::Evaluation::Reference,
+            ..ModelSettings::paper()
+        },
+    );
+    for i in 0..=10 {
+        let s = a.pair.s_a + (a.pair.s_e - a.pair.s_a) * f64::from(i) / 10.0;
+        for side in [Side::Pinion, Side::Gear] {
+            let (f, r) = (
+                fast.tooth_compliance(side, s),
+                slow.tooth_compliance(side, s),
+            );
+            // Interpolants at 1e-14 coefficient tail, reference quadrature at 1e-13: 1e-9 as
+            // the engine documents for the paper's form.
+            assert!(rel(f.beam.total(), r.beam.total()) < 1e-9);
+            assert!(rel(f.fillet, r.fillet) < 1e-15);
+        }
+    }
+}
