@@ -6,11 +6,12 @@ use crate::geometry::{GearPair, Side};
 use crate::numerics::chebyshev::VectorChebyshev;
 use crate::numerics::quadrature::{AdaptiveGaussKronrod, GradedGaussLegendre};
 use crate::solver::{Problem, SolveError, MAX_PAIRS};
-use crate::stiffness::beam::{beam_compliance, BeamCompliance};
+use crate::stiffness::beam::BeamCompliance;
 use crate::stiffness::coupling::{
     adjacent_pair_coupling, CouplingCoefficients, CouplingSide, ToothLoad,
 };
 use crate::stiffness::foundation::{fillet_compliance, FilletCoefficients, FilletModel};
+use crate::stiffness::generated::tooth_beam_compliance;
 use crate::stiffness::hertz::{ContactLaw, ContactModel};
 
 /// Modulus used in the three beam terms (MODEL.md §3, setting `tooth_modulus`).
@@ -165,7 +166,7 @@ impl PreparedPair {
                     let fillet = FilletCoefficients::for_gear(settings.fillet, g);
                     let direct = |s: f64| {
                         let alpha1 = pair.force_angle(side, s);
-                        let b = beam_compliance(
+                        let b = tooth_beam_compliance(
                             g,
                             alpha1,
                             e_beam,
@@ -361,7 +362,7 @@ impl PreparedPair {
             BeamEvaluator::Reference => {
                 let g = self.pair.gear_on(side);
                 let alpha1 = self.pair.force_angle(side, s);
-                let beam = beam_compliance(
+                let beam = tooth_beam_compliance(
                     g,
                     alpha1,
                     pg.e_beam,

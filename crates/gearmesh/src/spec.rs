@@ -8,13 +8,16 @@ use serde::{Deserialize, Serialize};
 use crate::deviations::{
     Deviations, Harmonic, LengthMeasure, ProfileTable, ReliefShape, TipRelief,
 };
-use crate::geometry::{Gear, GearBlank, GearPair, Side};
+use crate::geometry::{Gear, GearBlank, GearPair, RackProfile, Side, ToothForm};
 use crate::mesh_cycle::Sweep;
 use crate::model::{Evaluation, ModelSettings, ToothModulus};
 use crate::solver::MAX_PAIRS;
 use crate::stiffness::coupling::CouplingSide;
 use crate::stiffness::foundation::FilletModel;
 use crate::stiffness::hertz::ContactModel;
+
+mod tooth_form_checks;
+use tooth_form_checks::{check_form_circles, generate_gear, rack_gear_spec};
 
 /// `[pair]`: data common to both gears.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -80,6 +83,30 @@ pub struct ProfileDeviationSpec {
     pub deviation_um: Vec<f64>,
 }
 
+/// `[pinion.rack]` / `[gear.rack]`: the basic rack of the generated tooth form (MODEL.md §12),
+/// in units of the module; ISO 53 profile A by default. The pressure angle is the pair's α0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RackSpec {
+    /// Basic-rack addendum h_aP/m. Default 1.
+    pub addendum_coeff: f64,
+    /// Basic-rack dedendum h_fP/m (gives the root circle). Default 1.25.
+    pub dedendum_coeff: f64,
+    /// Cutting-rack tip radius ρ/m. Default 0.38.
+    pub tip_radius_coeff: f64,
+}
+
+impl Default for RackSpec {
+    fn default() -> Self {
+        let r = RackProfile::ISO53_A;
+        Self {
+            addendum_coeff: r.addendum_coeff,
+            dedendum_coeff: r.dedendum_coeff,
+            tip_radius_coeff: r.tip_radius_coeff,
+        }
+    }
+}
+
 /// `[pinion]` / `[gear]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -102,6 +129,9 @@ pub struct GearSpec {
     pub tip_relief: Option<TipReliefSpec>,
     /// Optional measured deviation.
     pub profile_deviation: Option<ProfileDeviationSpec>,
+    /// The basic rack (only with `model.tooth_form = "generated"`; ISO 53 A when absent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rack: Option<RackSpec>,
 }
 
 impl Default for GearSpec {
@@ -116,6 +146,7 @@ impl Default for GearSpec {
             poisson_ratio: 0.3,
             tip_relief: None,
             profile_deviation: None,
+            rack: None,
         }
     }
 }
@@ -171,6 +202,8 @@ pub struct ModelSpec {
     pub coupling_side: CouplingSide,
     /// "interpolated" (default) | "reference".
     pub evaluation: Evaluation,
+    /// "chen_shao" (default, the paper's tooth) | "generated" (rack-generated, MODEL.md §12).
+    pub tooth_form: ToothForm,
 }
 
 impl Default for ModelSpec {
@@ -182,6 +215,7 @@ impl Default for ModelSpec {
             tooth_modulus: ToothModulus::E,
             coupling_side: CouplingSide::Opposite,
             evaluation: Evaluation::Interpolated,
+            tooth_form: ToothForm::ChenShao,
         }
     }
 }
@@ -451,6 +485,7 @@ fn validate_gear(
     g: &GearSpec,
     module: Option<f64>,
     pa: Option<f64>,
+    check_undercut: bool,
 ) -> Option<Gear> {
     let key = |k: &str| format!("{name}.{k}");
     let teeth = match g.teeth {
@@ -542,8 +577,9 @@ fn validate_gear(
         );
         ok = false;
     }
-    // Undercut and pointed tips (crate::validation, docs/input.md).
-    ok &= crate::validation::check_tooth_form(&mut c.0, name, &gear, m, pa);
+    // Undercut (for the paper's form; the generated form checks its own, exact, undercut) and
+    // pointed tips (crate::validation, docs/input.md).
+    ok &= crate::validation::check_tooth_form(&mut c.0, name, &gear, m, pa, check_undercut);
     ok.then_some(gear)
 }
 
@@ -713,8 +749,29 @@ impl TryFrom<&InputSpec> for Analysis {
             .center_distance_mm
             .map(|a| c.number("pair.center_distance_mm", a, Range::POSITIVE, "mm"));
         let (module, pa) = (module.map(|m| m * 1e-3), pa.map(f64::to_radians));
-        let pinion = validate_gear(&mut c, "pinion", &spec.pinion, module, pa);
-        let gear = validate_gear(&mut c, "gear", &spec.gear, module, pa);
+        let form = spec.model.tooth_form;
+        let (pinion_spec, gear_spec) = (
+            rack_gear_spec(&mut c, "pinion", &spec.pinion, form, pa),
+            rack_gear_spec(&mut c, "gear", &spec.gear, form, pa),
+        );
+        let pinion = validate_gear(
+            &mut c,
+            "pinion",
+            &pinion_spec.0,
+            module,
+            pa,
+            pinion_spec.1.is_none(),
+        );
+        let gear = validate_gear(
+            &mut c,
+            "gear",
+            &gear_spec.0,
+            module,
+            pa,
+            gear_spec.1.is_none(),
+        );
+        let pinion = generate_gear(&mut c, "pinion", pinion, pinion_spec.1, module, pa);
+        let gear = generate_gear(&mut c, "gear", gear, gear_spec.1, module, pa);
         let torque = c.number(
             "load.torque_nm",
             spec.load.torque_nm,
@@ -798,6 +855,7 @@ impl TryFrom<&InputSpec> for Analysis {
                 check_kinematics(&mut c, &pair);
                 crate::validation::check_mesh(&mut c.0, &pair, a.is_some());
                 crate::validation::check_fits(&mut c.0, &pair, spec.model.fillet);
+                check_form_circles(&mut c, &pair);
                 Some(pair)
             }
             _ => None,

@@ -108,12 +108,13 @@ pub(crate) fn check_tooth_form(
     gear: &Gear,
     module: f64,
     pressure_angle: f64,
+    check_undercut: bool,
 ) -> bool {
     let mut ok = true;
     let x = gear.profile_shift;
     let ha = gear.addendum_coeff;
     let x_min = min_shift_without_undercut(gear.teeth, ha, pressure_angle);
-    if x < x_min - UNDERCUT_SHIFT_TOLERANCE {
+    if check_undercut && x < x_min - UNDERCUT_SHIFT_TOLERANCE {
         let z_min =
             min_teeth_without_undercut(x + UNDERCUT_SHIFT_TOLERANCE, ha, pressure_angle).ceil();
         out.push(problem(
@@ -201,8 +202,9 @@ pub(crate) fn check_mesh(
     }
     let tol = ROLL_TOLERANCE_MODULE * pair.module;
     // Gear tip against the pinion flank: the contact starts at roll length s_A on the pinion.
+    // (Generated tooth forms are checked against their exact form circle in spec.)
     let rho_fp = form_roll_length(p, pair.module, pa);
-    if pair.s_a > 0.0 && pair.s_a < rho_fp - tol {
+    if p.generated_tooth().is_none() && pair.s_a > 0.0 && pair.s_a < rho_fp - tol {
         out.push(problem(
             "gear.addendum_coeff".into(),
             g.addendum_coeff,
@@ -218,7 +220,7 @@ pub(crate) fn check_mesh(
     // Pinion tip against the gear flank: roll length N1N2 − s_E on the gear.
     let rho_fg = form_roll_length(g, pair.module, pa);
     let roll_g = pair.n1n2 - pair.s_e;
-    if roll_g > 0.0 && roll_g < rho_fg - tol {
+    if g.generated_tooth().is_none() && roll_g > 0.0 && roll_g < rho_fg - tol {
         out.push(problem(
             "pinion.addendum_coeff".into(),
             p.addendum_coeff,
