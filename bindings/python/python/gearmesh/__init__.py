@@ -1,0 +1,34 @@
+"""gearmesh: spur-gear mesh excitations from Python.
+
+Time-varying mesh stiffness, unloaded and loaded static transmission error (NSTE, LSTE) and
+load sharing over the mesh cycle, by the analytical model of Chen, Zhou, Zhai & Wang
+(Mech. Mach. Theory 149, 2020, 103838), computed by the Rust engine of the ``gearmesh``
+command and returned as numpy arrays (SI units: m, N, N/m; angles in degrees).
+
+>>> import gearmesh
+>>> res = gearmesh.run()                       # the built-in default case
+>>> res.k_mesh.shape
+(360,)
+>>> pair = gearmesh.GearPair(gearmesh.default_config())
+>>> heavy = pair.solve(torque_nm=80.0)         # reuses the prepared pair
+
+Bad input raises ``ValueError`` with the CLI's message; a solver failure ``RuntimeError``.
+"""
+
+from ._gearmesh import (
+    GearPair,
+    GearmeshWarning,
+    Result,
+    __version__,
+    default_config,
+    run,
+)
+
+__all__ = [
+    "GearPair",
+    "GearmeshWarning",
+    "Result",
+    "__version__",
+    "default_config",
+    "run",
+]

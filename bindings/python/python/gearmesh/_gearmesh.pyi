@@ -1,0 +1,96 @@
+"""Type stubs of the native module ``gearmesh._gearmesh`` (re-exported by ``gearmesh``)."""
+
+import os
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+Config = Union[Mapping[str, Any], str, "os.PathLike[str]", None]
+"""A dict with the keys of the TOML input file, TOML text, a path to a TOML file, or None for
+the built-in default case."""
+
+class GearmeshWarning(UserWarning):
+    """The model was evaluated outside its fitted ranges or assumptions."""
+
+class Result:
+    """A solved sweep over the mesh positions (SI units)."""
+
+    @property
+    def angle_deg(self) -> npt.NDArray[np.float64]:
+        """Pinion angle θ (degrees), shape (N,)."""
+    @property
+    def k_mesh(self) -> npt.NDArray[np.float64]:
+        """Mesh stiffness K_mesh = F/(δ_LSTE − δ_NSTE) (N/m), shape (N,)."""
+    @property
+    def nste(self) -> npt.NDArray[np.float64]:
+        """Unloaded static transmission error δ_NSTE (m), shape (N,)."""
+    @property
+    def lste(self) -> npt.NDArray[np.float64]:
+        """Loaded static transmission error δ_LSTE (m), shape (N,)."""
+    @property
+    def loaded_pairs(self) -> npt.NDArray[np.int64]:
+        """Tooth pairs carrying load, shape (N,)."""
+    @property
+    def pairs_in_zone(self) -> npt.NDArray[np.int64]:
+        """Tooth pairs in the theoretical contact zone, shape (N,)."""
+    @property
+    def force(self) -> npt.NDArray[np.float64]:
+        """Contact force F_k of each pair (N), shape (N, P); 0 outside the zone."""
+    @property
+    def lsr(self) -> npt.NDArray[np.float64]:
+        """Load-sharing ratio F_k/F, shape (N, P); 0 outside the zone."""
+    @property
+    def s(self) -> npt.NDArray[np.float64]:
+        """Position of each pair on the line of action from N1 (m), shape (N, P); 0 outside."""
+    @property
+    def summary(self) -> Dict[str, Any]:
+        """The CLI's summary.json as a dict (K_mesh statistics in N/m, LSTE/NSTE in µm, orders,
+        torque, force, settings, geometry, warnings, input, version)."""
+    @property
+    def warnings(self) -> List[str]:
+        """The warning messages of the run."""
+    def to_pandas(self) -> Any:
+        """A pandas.DataFrame, one row per position (ImportError without pandas)."""
+    def __len__(self) -> int: ...
+
+class GearPair:
+    """A gear pair prepared once, then solved for any torque and deviations."""
+
+    def __init__(self, config: Config = None) -> None: ...
+    def geometry(self) -> Dict[str, Any]:
+        """The geometry (mm, degrees), as in the CLI's summary.json."""
+    @property
+    def config(self) -> Dict[str, Any]:
+        """The configuration, with the keys of the input file."""
+    @property
+    def torque_nm(self) -> float:
+        """Torque on the pinion T0 (N·m) of the configuration."""
+    @property
+    def positions(self) -> int:
+        """Number of positions of the sweep."""
+    def solve(
+        self,
+        torque_nm: Optional[float] = None,
+        deviations: Optional[Mapping[str, Any]] = None,
+    ) -> Result:
+        """Solves the sweep with a new torque and/or deviations (a dict with the keys
+        ``pinion``/``gear`` → ``tip_relief``/``profile_deviation`` and ``profile_error`` of the
+        input file, replacing the config's deviations), reusing the prepared pair."""
+    def sweep_torque(
+        self,
+        torques: Union[Sequence[float], npt.NDArray[np.floating[Any]]],
+        deviations: Optional[Mapping[str, Any]] = None,
+        full: bool = False,
+    ) -> Dict[str, npt.NDArray[Any]]:
+        """Per-torque statistics: torque_nm, k_mesh_mean_n_per_m, k_mesh_min_n_per_m,
+        k_mesh_max_n_per_m, lste_mean_um, lste_pp_um, nste_pp_um, multi_contact_fraction;
+        with ``full=True`` also k_mesh, lste and loaded_pairs of shape (torques, positions)."""
+
+def default_config() -> Dict[str, Any]:
+    """The built-in default case as a dict with the keys of the TOML input file."""
+
+def run(config: Config = None) -> Result:
+    """Solves the sweep of ``config`` as ``gearmesh run`` does."""

@@ -1,0 +1,156 @@
+//! Conversions between Python objects and the TOML / JSON value trees of the engine's serde types.
+
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+
+use crate::errors::{BindError, BindResult};
+
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+fn bad(key: &str, obj: &Bound<'_, PyAny>, what: &str) -> BindError {
+    let key = if key.is_empty() { "config" } else { key };
+    BindError::BadValue(format!(
+        "{key}: {what} (got a value of Python type {})",
+        type_name(obj)
+    ))
+}
+
+/// A Python mapping → a TOML table. `None` values are dropped (an absent optional key).
+/// `key` is the dotted path of `obj`, for error messages.
+pub fn dict_to_table(obj: &Bound<'_, PyAny>, key: &str) -> BindResult<toml::Table> {
+    let dict = obj
+        .cast::<PyDict>()
+        .map_err(|_| bad(key, obj, "expected a dict"))?;
+    let mut table = toml::Table::new();
+    for (k, v) in dict.iter() {
+        let name: String = k
+            .extract()
+            .map_err(|_| bad(key, &k, "dict keys must be strings"))?;
+        let path = if key.is_empty() {
+            name.clone()
+        } else {
+            format!("{key}.{name}")
+        };
+        if let Some(value) = to_toml(&v, &path)? {
+            table.insert(name, value);
+        }
+    }
+    Ok(table)
+}
+
+/// A Python value → a TOML value (`None` → absent). Accepts bool, int, float, str, dict,
+/// list/tuple and anything with numpy's `tolist()` (arrays and numpy scalars).
+pub fn to_toml(obj: &Bound<'_, PyAny>, key: &str) -> BindResult<Option<toml::Value>> {
+    if obj.is_none() {
+        return Ok(None);
+    }
+    if let Ok(b) = obj.cast::<PyBool>() {
+        return Ok(Some(toml::Value::Boolean(b.is_true())));
+    }
+    if obj.is_instance_of::<PyFloat>() {
+        let v: f64 = obj.extract().map_err(|_| bad(key, obj, "not a float"))?;
+        return Ok(Some(toml::Value::Float(v)));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        let v: i64 = obj
+            .extract()
+            .map_err(|_| bad(key, obj, "integer out of the 64-bit range"))?;
+        return Ok(Some(toml::Value::Integer(v)));
+    }
+    if let Ok(s) = obj.cast::<PyString>() {
+        return Ok(Some(toml::Value::String(s.to_string())));
+    }
+    if obj.is_instance_of::<PyDict>() {
+        return Ok(Some(toml::Value::Table(dict_to_table(obj, key)?)));
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let mut out = Vec::new();
+        for (i, item) in obj.try_iter().map_err(BindError::from_py)?.enumerate() {
+            let item = item.map_err(BindError::from_py)?;
+            let path = format!("{key}[{i}]");
+            match to_toml(&item, &path)? {
+                Some(v) => out.push(v),
+                None => return Err(bad(&path, &item, "None is not allowed inside a list")),
+            }
+        }
+        return Ok(Some(toml::Value::Array(out)));
+    }
+    // numpy arrays and numpy scalars
+    if let Ok(tolist) = obj.getattr("tolist") {
+        if let Ok(plain) = tolist.call0() {
+            if !plain.is(obj) && !plain.hasattr("tolist").unwrap_or(true) {
+                return to_toml(&plain, key);
+            }
+        }
+    }
+    Err(bad(
+        key,
+        obj,
+        "expected a bool, int, float, str, list, dict or numpy array",
+    ))
+}
+
+/// A TOML value → a Python object (tables → dict, arrays → list).
+pub fn toml_to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        toml::Value::String(s) => PyString::new(py, s).into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(f) => PyFloat::new(py, *f).into_any(),
+        toml::Value::Boolean(b) => PyBool::new(py, *b).to_owned().into_any(),
+        toml::Value::Datetime(d) => PyString::new(py, &d.to_string()).into_any(),
+        toml::Value::Array(a) => {
+            let list = PyList::empty(py);
+            for item in a {
+                list.append(toml_to_py(py, item)?)?;
+            }
+            list.into_any()
+        }
+        toml::Value::Table(t) => table_to_py(py, t)?.into_any(),
+    })
+}
+
+/// A TOML table → a Python dict.
+pub fn table_to_py<'py>(py: Python<'py>, t: &toml::Table) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    for (k, v) in t {
+        dict.set_item(k, toml_to_py(py, v)?)?;
+    }
+    Ok(dict)
+}
+
+/// A JSON value → a Python object (null → None).
+pub fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        serde_json::Value::Null => py.None().into_bound(py),
+        serde_json::Value::Bool(b) => PyBool::new(py, *b).to_owned().into_any(),
+        serde_json::Value::Number(n) => {
+            if let Some(i) = n.as_i64() {
+                i.into_pyobject(py)?.into_any()
+            } else if let Some(u) = n.as_u64() {
+                u.into_pyobject(py)?.into_any()
+            } else {
+                PyFloat::new(py, n.as_f64().unwrap_or(f64::NAN)).into_any()
+            }
+        }
+        serde_json::Value::String(s) => PyString::new(py, s).into_any(),
+        serde_json::Value::Array(a) => {
+            let list = PyList::empty(py);
+            for item in a {
+                list.append(json_to_py(py, item)?)?;
+            }
+            list.into_any()
+        }
+        serde_json::Value::Object(o) => {
+            let dict = PyDict::new(py);
+            for (k, v) in o {
+                dict.set_item(k, json_to_py(py, v)?)?;
+            }
+            dict.into_any()
+        }
+    })
+}

@@ -1,0 +1,488 @@
+//! `gearmesh` for Python: a thin pyo3 + numpy layer over the gearmesh engine.
+//!
+//! - `default_config()` — the built-in default case (`InputSpec::paper_table1()`) as a dict with
+//!   the keys of the TOML input file;
+//! - `run(config)` — the whole sweep, as `gearmesh run` solves it, returned as a [`RunResult`]
+//!   with numpy arrays;
+//! - `GearPair(config)` — the prepared pair (`PreparedPair`, built once) for the warm path:
+//!   `.solve(torque_nm=..., deviations=...)`, `.sweep_torque(torques)`, `.geometry()`.
+//!
+//! Errors are mapped to Python exceptions in `errors.rs` only. Computation runs with the GIL
+//! released and checks for Ctrl-C between slices of positions (`solve.rs`).
+
+mod config;
+mod convert;
+mod errors;
+mod solve;
+
+use gearmesh::deviations::PreparedDeviations;
+use gearmesh::{Analysis, InputSpec, PreparedPair, Summary};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::errors::{BindError, BindResult};
+use crate::solve::{Columns, Keep};
+
+pyo3::create_exception!(
+    gearmesh,
+    GearmeshWarning,
+    pyo3::exceptions::PyUserWarning,
+    "The model was evaluated outside its fitted ranges or assumptions (the CLI's `warning:` lines)."
+);
+
+/// Version of the binding (the workspace version of the engine and CLI).
+const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// The geometry block of the CLI's `summary.json` (mm, degrees): the same keys and values as
+/// `gearmesh-cli`'s `export::geometry_json`.
+fn geometry_json(prepared: &PreparedPair) -> serde_json::Value {
+    let p = prepared.pair();
+    let gear = |g: &gearmesh::geometry::Gear| {
+        serde_json::json!({
+            "teeth": g.teeth,
+            "pitch_radius_mm": g.pitch_radius * 1e3,
+            "base_radius_mm": g.base_radius * 1e3,
+            "tip_radius_mm": g.tip_radius * 1e3,
+            "root_radius_mm": g.root_radius * 1e3,
+            "bore_radius_mm": g.bore_radius * 1e3,
+            "half_tooth_angle_base_rad": g.alpha2,
+            "root_half_angle_rad": g.theta_f,
+            "root_thickness_mm": g.root_thickness * 1e3,
+            "hf": g.hf(),
+            "root_below_base_circle": g.root_radius < g.base_radius,
+        })
+    };
+    serde_json::json!({
+        "center_distance_mm": p.center_distance * 1e3,
+        "working_pressure_angle_deg": p.working_pressure_angle.to_degrees(),
+        "n1n2_mm": p.n1n2 * 1e3,
+        "s_a_mm": p.s_a * 1e3,
+        "s_e_mm": p.s_e * 1e3,
+        "base_pitch_mm": p.base_pitch * 1e3,
+        "contact_ratio": p.contact_ratio,
+        "pinion": gear(&p.pinion),
+        "gear": gear(&p.gear),
+    })
+}
+
+/// The CLI's `summary.json` content: the engine's `Summary` plus torque, force, positions,
+/// settings, geometry, warnings, input and version.
+fn summary_json(
+    analysis: &Analysis,
+    prepared: &PreparedPair,
+    summary: &Summary,
+    input: &InputSpec,
+) -> BindResult<serde_json::Value> {
+    let internal = |e: serde_json::Error| BindError::Internal(format!("summary: {e}"));
+    let mut v = serde_json::to_value(summary).map_err(internal)?;
+    let obj = v
+        .as_object_mut()
+        .ok_or_else(|| BindError::Internal("summary is not an object".into()))?;
+    obj.insert("torque_nm".into(), serde_json::json!(analysis.torque));
+    obj.insert("mesh_force_n".into(), serde_json::json!(analysis.force()));
+    obj.insert("positions".into(), serde_json::json!(analysis.sweep.len()));
+    obj.insert(
+        "settings".into(),
+        serde_json::to_value(analysis.settings).map_err(internal)?,
+    );
+    obj.insert("geometry".into(), geometry_json(prepared));
+    obj.insert(
+        "warnings".into(),
+        serde_json::to_value(prepared.warnings()).map_err(internal)?,
+    );
+    obj.insert(
+        "input".into(),
+        serde_json::to_value(input).map_err(internal)?,
+    );
+    obj.insert("gearmesh_version".into(), serde_json::json!(VERSION));
+    Ok(v)
+}
+
+/// The result of a sweep: numpy arrays over the positions (SI units) and the summary.
+#[pyclass(module = "gearmesh", name = "Result", frozen)]
+pub struct RunResult {
+    /// Pinion angle θ (degrees), shape (N,).
+    #[pyo3(get)]
+    angle_deg: Py<PyArray1<f64>>,
+    /// Mesh stiffness K_mesh = F/(δ_LSTE − δ_NSTE) (N/m), shape (N,).
+    #[pyo3(get)]
+    k_mesh: Py<PyArray1<f64>>,
+    /// Unloaded static transmission error δ_NSTE (m), shape (N,).
+    #[pyo3(get)]
+    nste: Py<PyArray1<f64>>,
+    /// Loaded static transmission error δ_LSTE (m), shape (N,).
+    #[pyo3(get)]
+    lste: Py<PyArray1<f64>>,
+    /// Tooth pairs carrying load, shape (N,), int64.
+    #[pyo3(get)]
+    loaded_pairs: Py<PyArray1<i64>>,
+    /// Tooth pairs in the theoretical contact zone, shape (N,), int64.
+    #[pyo3(get)]
+    pairs_in_zone: Py<PyArray1<i64>>,
+    /// Contact force of each pair F_k (N), shape (N, P), 0 outside the zone.
+    #[pyo3(get)]
+    force: Py<PyArray2<f64>>,
+    /// Load-sharing ratio Lsr_k = F_k/F, shape (N, P), 0 outside the zone.
+    #[pyo3(get)]
+    lsr: Py<PyArray2<f64>>,
+    /// Position of each pair on the line of action s_k (m, from N1), shape (N, P), 0 outside.
+    #[pyo3(get)]
+    s: Py<PyArray2<f64>>,
+    /// The CLI's summary.json as a dict.
+    #[pyo3(get)]
+    summary: Py<PyDict>,
+}
+
+fn array2(
+    py: Python<'_>,
+    data: Vec<f64>,
+    rows: usize,
+    cols: usize,
+) -> BindResult<Py<PyArray2<f64>>> {
+    let a = Array2::from_shape_vec((rows, cols), data)
+        .map_err(|e| BindError::Internal(format!("array shape: {e}")))?;
+    Ok(a.into_pyarray(py).unbind())
+}
+
+impl RunResult {
+    fn new(py: Python<'_>, c: Columns, summary: Bound<'_, PyDict>) -> BindResult<Self> {
+        let (n, p) = (c.len(), c.pair_columns);
+        Ok(Self {
+            angle_deg: c.angle_deg.into_pyarray(py).unbind(),
+            k_mesh: c.k_mesh.into_pyarray(py).unbind(),
+            nste: c.nste.into_pyarray(py).unbind(),
+            lste: c.lste.into_pyarray(py).unbind(),
+            loaded_pairs: c.loaded_pairs.into_pyarray(py).unbind(),
+            pairs_in_zone: c.pairs_in_zone.into_pyarray(py).unbind(),
+            force: array2(py, c.force, n, p)?,
+            lsr: array2(py, c.lsr, n, p)?,
+            s: array2(py, c.s, n, p)?,
+            summary: summary.unbind(),
+        })
+    }
+}
+
+#[pymethods]
+impl RunResult {
+    /// The warnings of the run (messages), as the CLI prints them after `warning:`.
+    #[getter]
+    fn warnings(&self, py: Python<'_>) -> PyResult<Vec<String>> {
+        let list = self.summary.bind(py).get_item("warnings")?;
+        let mut out = Vec::new();
+        if let Some(list) = list {
+            for w in list.cast::<PyList>()?.iter() {
+                out.push(w.get_item("message")?.extract()?);
+            }
+        }
+        Ok(out)
+    }
+
+    /// A pandas DataFrame, one row per position: angle_deg, k_mesh, nste, lste, loaded_pairs,
+    /// pairs_in_zone, then s{k}, force{k}, lsr{k} for each pair column k = 1..P (SI units).
+    /// Raises ImportError when pandas is not installed.
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let pandas = py.import("pandas").map_err(|e| {
+            pyo3::exceptions::PyImportError::new_err(format!(
+                "Result.to_pandas() needs pandas (pip install pandas): {e}"
+            ))
+        })?;
+        let data = PyDict::new(py);
+        data.set_item("angle_deg", self.angle_deg.bind(py))?;
+        data.set_item("k_mesh", self.k_mesh.bind(py))?;
+        data.set_item("nste", self.nste.bind(py))?;
+        data.set_item("lste", self.lste.bind(py))?;
+        data.set_item("loaded_pairs", self.loaded_pairs.bind(py))?;
+        data.set_item("pairs_in_zone", self.pairs_in_zone.bind(py))?;
+        let p = self.force.bind(py).shape()[1];
+        for k in 0..p {
+            for (name, arr) in [("s", &self.s), ("force", &self.force), ("lsr", &self.lsr)] {
+                let col = arr
+                    .bind(py)
+                    .call_method1("__getitem__", ((py.Ellipsis(), k),))?;
+                data.set_item(format!("{name}{}", k + 1), col)?;
+            }
+        }
+        pandas.getattr("DataFrame")?.call1((data,))
+    }
+
+    fn __len__(&self, py: Python<'_>) -> usize {
+        self.k_mesh.bind(py).len()
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let s = self.summary.bind(py);
+        let get = |k: &str| -> PyResult<f64> {
+            s.get_item(k)?
+                .map(|v| v.extract())
+                .transpose()?
+                .ok_or_else(|| pyo3::exceptions::PyKeyError::new_err(k.to_string()))
+        };
+        Ok(format!(
+            "gearmesh.Result({} positions, K_mesh mean {:.4e} N/m, LSTE p-p {:.4} µm)",
+            self.__len__(py),
+            get("k_mesh_mean_n_per_m")?,
+            get("lste_pp_um")?
+        ))
+    }
+}
+
+/// A gear pair prepared once (`PreparedPair`: fillet and coupling coefficients, beam
+/// interpolants), then solved for any torque and deviations without preparing again.
+#[pyclass(module = "gearmesh", name = "GearPair", frozen)]
+pub struct GearPair {
+    spec: InputSpec,
+    analysis: Analysis,
+    prepared: PreparedPair,
+    deviations: PreparedDeviations,
+}
+
+impl GearPair {
+    fn build(py: Python<'_>, config: Option<&Bound<'_, PyAny>>) -> BindResult<Self> {
+        let spec = config::spec(config::source(config)?)?;
+        let analysis = config::analysis(&spec)?;
+        let (prepared, deviations) = py.detach(|| {
+            (
+                analysis.prepare(),
+                PreparedDeviations::new(&analysis.pair, &analysis.deviations),
+            )
+        });
+        let cat = py.get_type::<GearmeshWarning>();
+        for w in prepared.warnings() {
+            let msg = std::ffi::CString::new(w.message.replace('\0', " "))
+                .map_err(|e| BindError::Internal(e.to_string()))?;
+            PyErr::warn(py, &cat, &msg, 2)?;
+        }
+        Ok(Self {
+            spec,
+            analysis,
+            prepared,
+            deviations,
+        })
+    }
+
+    /// The spec and analysis for a new torque and/or deviations, re-validated; the pair, the
+    /// settings and the sweep must be those already prepared.
+    fn variant(
+        &self,
+        torque_nm: Option<f64>,
+        deviations: Option<&Bound<'_, PyAny>>,
+    ) -> BindResult<(InputSpec, Analysis, Option<PreparedDeviations>)> {
+        let mut spec = match deviations.filter(|d| !d.is_none()) {
+            Some(d) => config::with_deviations(&self.spec, d)?,
+            None => self.spec.clone(),
+        };
+        if let Some(t) = torque_nm {
+            spec.load.torque_nm = t;
+        }
+        let analysis = config::analysis(&spec)?;
+        if analysis.pair != self.analysis.pair
+            || analysis.settings != self.analysis.settings
+            || analysis.sweep != self.analysis.sweep
+        {
+            return Err(BindError::Internal(
+                "changing the torque or the deviations changed the prepared pair".into(),
+            ));
+        }
+        let dev = (analysis.deviations != self.analysis.deviations)
+            .then(|| PreparedDeviations::new(&analysis.pair, &analysis.deviations));
+        Ok((spec, analysis, dev))
+    }
+
+    fn solve_impl(
+        &self,
+        py: Python<'_>,
+        torque_nm: Option<f64>,
+        deviations: Option<&Bound<'_, PyAny>>,
+    ) -> BindResult<RunResult> {
+        let (spec, analysis, dev) = self.variant(torque_nm, deviations)?;
+        let dev = dev.as_ref().unwrap_or(&self.deviations);
+        let solved = solve::sweep(
+            py,
+            &self.prepared,
+            dev,
+            analysis.force(),
+            &analysis.sweep,
+            Keep::Columns,
+        )?;
+        let summary = summary_json(&analysis, &self.prepared, &solved.summary, &spec)?;
+        let summary = convert::json_to_py(py, &summary)?
+            .cast_into::<PyDict>()
+            .map_err(PyErr::from)?;
+        RunResult::new(py, solved.columns, summary)
+    }
+}
+
+#[pymethods]
+impl GearPair {
+    /// Prepares the pair of `config` (dict, TOML string, path, or None for the default case).
+    #[new]
+    #[pyo3(signature = (config=None))]
+    fn py_new(py: Python<'_>, config: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        Ok(Self::build(py, config)?)
+    }
+
+    /// The geometry of the pair (mm, degrees), as in the CLI's summary.json.
+    fn geometry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::json_to_py(py, &geometry_json(&self.prepared))
+    }
+
+    /// The configuration the pair was built from (a dict with the keys of the input file).
+    #[getter]
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        convert::table_to_py(py, &config::spec_table(&self.spec)?)
+    }
+
+    /// Torque on the pinion T0 (N·m) of the configuration.
+    #[getter]
+    fn torque_nm(&self) -> f64 {
+        self.analysis.torque
+    }
+
+    /// Number of positions of the sweep.
+    #[getter]
+    fn positions(&self) -> usize {
+        self.analysis.sweep.len()
+    }
+
+    /// Solves the sweep reusing the prepared pair, with a new torque and/or new deviations
+    /// (a dict in the input-file format of pinion.tip_relief, pinion.profile_deviation,
+    /// gear.tip_relief, gear.profile_deviation and profile_error, replacing the config's
+    /// deviations); both are validated as the input file is.
+    #[pyo3(signature = (torque_nm=None, deviations=None))]
+    fn solve(
+        &self,
+        py: Python<'_>,
+        torque_nm: Option<f64>,
+        deviations: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<RunResult> {
+        Ok(self.solve_impl(py, torque_nm, deviations)?)
+    }
+
+    /// Solves the sweep at every torque of `torques` (N·m) and returns a dict of numpy arrays,
+    /// one entry per torque: torque_nm, k_mesh_mean_n_per_m, k_mesh_min_n_per_m,
+    /// k_mesh_max_n_per_m, lste_mean_um, lste_pp_um, nste_pp_um, multi_contact_fraction; with
+    /// `full=True` also k_mesh (N/m), lste (m) and loaded_pairs of shape (torques, positions).
+    #[pyo3(signature = (torques, deviations=None, full=false))]
+    fn sweep_torque<'py>(
+        &self,
+        py: Python<'py>,
+        torques: Vec<f64>,
+        deviations: Option<&Bound<'py, PyAny>>,
+        full: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        Ok(self.sweep_torque_impl(py, torques, deviations, full)?)
+    }
+
+    fn __repr__(&self) -> String {
+        let p = self.analysis.pair.clone();
+        format!(
+            "gearmesh.GearPair(z = {}/{}, m = {} mm, contact ratio {:.4}, T0 = {} N·m, {} positions)",
+            p.pinion.teeth,
+            p.gear.teeth,
+            p.module * 1e3,
+            p.contact_ratio,
+            self.analysis.torque,
+            self.analysis.sweep.len()
+        )
+    }
+}
+
+impl GearPair {
+    fn sweep_torque_impl<'py>(
+        &self,
+        py: Python<'py>,
+        torques: Vec<f64>,
+        deviations: Option<&Bound<'py, PyAny>>,
+        full: bool,
+    ) -> BindResult<Bound<'py, PyDict>> {
+        // Validate every torque before solving any.
+        let mut cases = Vec::with_capacity(torques.len());
+        for &t in &torques {
+            cases.push(self.variant(Some(t), deviations)?);
+        }
+        let n = self.analysis.sweep.len();
+        let mut stats: [Vec<f64>; 7] = Default::default();
+        let (mut k_all, mut lste_all, mut loaded_all) = (Vec::new(), Vec::new(), Vec::new());
+        for (_, analysis, dev) in &cases {
+            let dev = dev.as_ref().unwrap_or(&self.deviations);
+            let solved = solve::sweep(
+                py,
+                &self.prepared,
+                dev,
+                analysis.force(),
+                &analysis.sweep,
+                Keep::Summary { full },
+            )?;
+            let s = &solved.summary;
+            for (v, x) in stats.iter_mut().zip([
+                s.k_mesh_mean_n_per_m,
+                s.k_mesh_min_n_per_m,
+                s.k_mesh_max_n_per_m,
+                s.lste_mean_um,
+                s.lste_pp_um,
+                s.nste_pp_um,
+                s.multi_contact_fraction,
+            ]) {
+                v.push(x);
+            }
+            if full {
+                k_all.extend(solved.columns.k_mesh);
+                lste_all.extend(solved.columns.lste);
+                loaded_all.extend(solved.columns.loaded_pairs);
+            }
+        }
+        let out = PyDict::new(py);
+        out.set_item("torque_nm", torques.into_pyarray(py))?;
+        let names = [
+            "k_mesh_mean_n_per_m",
+            "k_mesh_min_n_per_m",
+            "k_mesh_max_n_per_m",
+            "lste_mean_um",
+            "lste_pp_um",
+            "nste_pp_um",
+            "multi_contact_fraction",
+        ];
+        for (name, v) in names.into_iter().zip(stats) {
+            out.set_item(name, v.into_pyarray(py))?;
+        }
+        if full {
+            let t = cases.len();
+            out.set_item("k_mesh", array2(py, k_all, t, n)?)?;
+            out.set_item("lste", array2(py, lste_all, t, n)?)?;
+            let loaded = Array2::from_shape_vec((t, n), loaded_all)
+                .map_err(|e| BindError::Internal(format!("array shape: {e}")))?;
+            out.set_item("loaded_pairs", loaded.into_pyarray(py))?;
+        }
+        Ok(out)
+    }
+}
+
+/// The built-in default case (the paper's Table 1 pair, r_int = 6 mm, T0 = 40 N·m, nonlinear
+/// contact, coupling on, 360 positions) as a dict with the keys of the TOML input file.
+#[pyfunction]
+fn default_config(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    convert::table_to_py(py, &config::spec_table(&InputSpec::paper_table1())?)
+}
+
+/// Solves the sweep of `config` (dict, TOML string, path, or None for the default case), as
+/// `gearmesh run` does.
+#[pyfunction]
+#[pyo3(signature = (config=None))]
+fn run(py: Python<'_>, config: Option<&Bound<'_, PyAny>>) -> PyResult<RunResult> {
+    let pair = GearPair::build(py, config)?;
+    Ok(pair.solve_impl(py, None, None)?)
+}
+
+/// The native module `gearmesh._gearmesh` (re-exported by the `gearmesh` package).
+#[pymodule]
+fn _gearmesh(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(default_config, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_class::<RunResult>()?;
+    m.add_class::<GearPair>()?;
+    m.add("GearmeshWarning", m.py().get_type::<GearmeshWarning>())?;
+    m.add("__version__", VERSION)?;
+    Ok(())
+}

@@ -1,0 +1,143 @@
+//! The sweep, run with the GIL released and interruptible: positions are solved in slices of at
+//! most [`SLICE`] of wall time outside the GIL; between slices the GIL is taken back and
+//! `check_signals()` raises `KeyboardInterrupt` on Ctrl-C.
+
+use std::time::{Duration, Instant};
+
+use gearmesh::deviations::PreparedDeviations;
+use gearmesh::mesh_cycle::{solve_position, PositionError, SummaryBuilder};
+use gearmesh::{PreparedPair, Summary, Sweep, SweepPoint};
+use pyo3::prelude::*;
+
+use crate::errors::BindError;
+
+/// Longest stretch solved without looking at signals.
+pub const SLICE: Duration = Duration::from_millis(50);
+
+/// The sweep as columns (SI), ready to become numpy arrays.
+#[derive(Debug, Clone, Default)]
+pub struct Columns {
+    /// Tooth-pair columns (pairs in the zone at the start of the cycle, as in the CLI's mesh.csv).
+    pub pair_columns: usize,
+    /// Pinion angle θ (degrees).
+    pub angle_deg: Vec<f64>,
+    /// K_mesh (N/m).
+    pub k_mesh: Vec<f64>,
+    /// δ_NSTE (m).
+    pub nste: Vec<f64>,
+    /// δ_LSTE (m).
+    pub lste: Vec<f64>,
+    /// Pairs carrying load.
+    pub loaded_pairs: Vec<i64>,
+    /// Pairs in the theoretical zone.
+    pub pairs_in_zone: Vec<i64>,
+    /// F_k (N), row-major positions × pair_columns, 0 outside the zone.
+    pub force: Vec<f64>,
+    /// Lsr_k, same layout.
+    pub lsr: Vec<f64>,
+    /// s_k (m), same layout, 0 outside the zone.
+    pub s: Vec<f64>,
+}
+
+impl Columns {
+    fn new(pair_columns: usize, n: usize) -> Self {
+        let cap = n.min(1 << 22);
+        Self {
+            pair_columns,
+            angle_deg: Vec::with_capacity(cap),
+            k_mesh: Vec::with_capacity(cap),
+            nste: Vec::with_capacity(cap),
+            lste: Vec::with_capacity(cap),
+            loaded_pairs: Vec::with_capacity(cap),
+            pairs_in_zone: Vec::with_capacity(cap),
+            force: Vec::with_capacity(cap * pair_columns),
+            lsr: Vec::with_capacity(cap * pair_columns),
+            s: Vec::with_capacity(cap * pair_columns),
+        }
+    }
+
+    fn push(&mut self, p: &SweepPoint) {
+        let r = &p.result;
+        self.angle_deg.push(p.theta.to_degrees());
+        self.k_mesh.push(r.k_mesh);
+        self.nste.push(r.nste);
+        self.lste.push(r.lste);
+        self.loaded_pairs.push(r.loaded_pairs as i64);
+        self.pairs_in_zone.push(r.n_pairs as i64);
+        for k in 0..self.pair_columns {
+            let pr = r.pairs().get(k);
+            self.force.push(pr.map_or(0.0, |q| q.force));
+            self.lsr.push(pr.map_or(0.0, |q| q.load_share));
+            self.s.push(pr.map_or(0.0, |q| q.s));
+        }
+    }
+
+    /// Number of positions.
+    pub fn len(&self) -> usize {
+        self.k_mesh.len()
+    }
+}
+
+/// What to keep of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Keep {
+    /// Every position as columns plus the summary.
+    Columns,
+    /// The summary only (plus K_mesh, LSTE and loaded pairs when `full`).
+    Summary { full: bool },
+}
+
+/// A finished sweep.
+pub struct Solved {
+    /// The columns (empty in `Keep::Summary { full: false }`).
+    pub columns: Columns,
+    /// Summary statistics, as `gearmesh run` computes them.
+    pub summary: Summary,
+}
+
+/// Solves every position of `sweep` (the engine's `solve_position` per index, as
+/// `for_each_position` does), summarising with `SummaryBuilder` like the CLI.
+pub fn sweep(
+    py: Python<'_>,
+    prepared: &PreparedPair,
+    deviations: &PreparedDeviations,
+    force: f64,
+    sweep: &Sweep,
+    keep: Keep,
+) -> Result<Solved, BindError> {
+    let n = sweep.len();
+    let pair_columns = prepared.pairs_in_zone(0.0).0;
+    let mut columns = match keep {
+        Keep::Columns => Columns::new(pair_columns, n),
+        Keep::Summary { full: true } => Columns::new(0, n),
+        Keep::Summary { full: false } => Columns::new(0, 0),
+    };
+    let store = keep != Keep::Summary { full: false };
+    let mut summary = SummaryBuilder::new(prepared, sweep);
+    let mut next = 0;
+    while next < n {
+        let start = next;
+        let end = py.detach(|| -> Result<usize, PositionError> {
+            let t0 = Instant::now();
+            let mut i = start;
+            while i < n {
+                let p = solve_position(prepared, deviations, force, sweep, i)?;
+                summary.push(&p);
+                if store {
+                    columns.push(&p);
+                }
+                i += 1;
+                if t0.elapsed() >= SLICE {
+                    break;
+                }
+            }
+            Ok(i)
+        })?;
+        next = end;
+        py.check_signals()?;
+    }
+    Ok(Solved {
+        columns,
+        summary: summary.finish(),
+    })
+}
