@@ -1,0 +1,95 @@
+"""Error mapping: bad input → ValueError naming the key; unreadable file → FileNotFoundError."""
+
+from pathlib import Path
+
+import pytest
+
+import gearmesh
+
+
+def test_out_of_range_value_names_key_value_and_range():
+    cfg = gearmesh.default_config()
+    cfg["pinion"]["teeth"] = 3
+    with pytest.raises(ValueError) as info:
+        gearmesh.run(cfg)
+    msg = str(info.value)
+    assert msg.startswith("invalid input (1 problem):")
+    assert "pinion.teeth = 3: must be an integer in [6, 10000]" in msg
+    # Dict inputs carry no line/column (they would point into generated text).
+    assert "line " not in msg
+
+
+def test_every_problem_reported_at_once():
+    cfg = gearmesh.default_config()
+    cfg["pair"]["module_mm"] = -1.0
+    cfg["gear"]["poisson_ratio"] = 0.7
+    with pytest.raises(ValueError) as info:
+        gearmesh.GearPair(cfg)
+    msg = str(info.value)
+    assert "invalid input (2 problems)" in msg
+    assert "pair.module_mm = -1" in msg and "gear.poisson_ratio = 0.7" in msg
+
+
+def test_unknown_key_suggests_the_nearest():
+    cfg = gearmesh.default_config()
+    cfg["pinion"]["bore_radius"] = 6.0
+    with pytest.raises(ValueError, match=r"pinion\.bore_radius: unknown key \(did you mean `pinion\.bore_radius_mm`\?\)"):
+        gearmesh.run(cfg)
+
+
+def test_toml_syntax_error_has_location():
+    with pytest.raises(ValueError, match=r"line 2, column \d+"):
+        gearmesh.run("[pair]\nmodule_mm = = 1\n")
+
+
+def test_wrong_type_in_dict():
+    cfg = gearmesh.default_config()
+    cfg["pinion"]["teeth"] = "forty"
+    with pytest.raises(ValueError, match=r"pinion\.teeth: invalid type: string \"forty\", expected i64"):
+        gearmesh.run(cfg)
+    cfg["pinion"]["teeth"] = object()
+    with pytest.raises(ValueError, match=r"pinion\.teeth"):
+        gearmesh.run(cfg)
+    with pytest.raises(ValueError, match="config"):
+        gearmesh.run(42)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(FileNotFoundError, match="cannot read input file"):
+        gearmesh.run(tmp_path / "absent.toml")
+    with pytest.raises(FileNotFoundError):
+        gearmesh.run(str(tmp_path / "absent.toml"))
+
+
+def test_bad_torque_and_deviations_in_the_warm_path():
+    pair = gearmesh.GearPair()
+    with pytest.raises(ValueError, match=r"load\.torque_nm = -5: must be a finite number in \(0, ∞\) N·m"):
+        pair.solve(torque_nm=-5.0)
+    with pytest.raises(ValueError, match=r"load\.torque_nm = NaN|load\.torque_nm = nan"):
+        pair.sweep_torque([10.0, float("nan")])
+    with pytest.raises(ValueError, match=r"pinion\.tip_relief\.amplitude_um = -1"):
+        pair.solve(deviations={"pinion": {"tip_relief": {"amplitude_um": -1.0, "length_mm": 0.5}}})
+    with pytest.raises(ValueError, match=r"gear\.tip_relief\.lenght_mm: unknown key"):
+        pair.solve(deviations={"gear": {"tip_relief": {"amplitude_um": 5.0, "lenght_mm": 0.5}}})
+    with pytest.raises(ValueError, match=r"deviations\.pinion\.teeth: not a deviation key"):
+        pair.solve(deviations={"pinion": {"teeth": 30}})
+    with pytest.raises(ValueError, match=r"deviations\.load: not a deviation key"):
+        pair.solve(deviations={"load": {"torque_nm": 3.0}})
+    # The pair is unchanged by a rejected call.
+    assert pair.solve().summary == gearmesh.run().summary
+
+
+def test_type_error_in_dict_names_the_key():
+    cfg = gearmesh.default_config()
+    cfg["gear"]["youngs_modulus_mpa"] = "steel"
+    with pytest.raises(ValueError) as info:
+        gearmesh.run(cfg)
+    assert "gear.youngs_modulus_mpa: invalid type: string \"steel\"" in str(info.value)
+
+
+def test_fit_range_warning_is_a_python_warning(deviated_file):
+    with pytest.warns(gearmesh.GearmeshWarning, match="outside the fillet-foundation fit"):
+        pair = gearmesh.GearPair(deviated_file)
+    res = pair.solve()
+    assert any("fillet-foundation fit" in w for w in res.warnings)
+    assert res.warnings == [w["message"] for w in res.summary["warnings"]]
