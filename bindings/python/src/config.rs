@@ -60,7 +60,9 @@ pub fn source(obj: Option<&Bound<'_, PyAny>>) -> BindResult<Source> {
 fn key_at_line(text: &str, line: usize) -> Option<String> {
     let lines: Vec<&str> = text.lines().collect();
     let this = lines.get(line.checked_sub(1)?)?.trim();
-    let name = this.split_once('=').map(|(k, _)| k.trim().trim_matches('"'))?;
+    let name = this
+        .split_once('=')
+        .map(|(k, _)| k.trim().trim_matches('"'))?;
     let header = lines[..line - 1]
         .iter()
         .rev()

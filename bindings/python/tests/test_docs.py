@@ -1,0 +1,35 @@
+"""The README's Python example and the plotting example run as written."""
+
+import re
+import runpy
+
+import pytest
+
+from conftest import REPO
+
+
+def test_readme_python_example_runs():
+    pytest.importorskip("pandas")  # the example calls to_pandas()
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    assert blocks, "README.md has no python example"
+    scope = {}
+    exec(compile(blocks[0], "README.md", "exec"), scope)
+    assert scope["res"].k_mesh.shape == (360,)
+    assert scope["stats"]["lste_pp_um"].shape == (4,)
+    # Tip relief lowers the mean mesh stiffness at the same torque (the relieved flank takes load
+    # later, so the pair spends longer in single contact).
+    relieved = scope["pair"].solve().summary
+    bare = scope["bare"].summary
+    assert relieved["k_mesh_mean_n_per_m"] < bare["k_mesh_mean_n_per_m"]
+    assert relieved["multi_contact_fraction"] < bare["multi_contact_fraction"]
+    assert len(scope["df"]) == 360
+
+
+def test_plot_example_writes_a_png(tmp_path):
+    pytest.importorskip("matplotlib")
+    module = runpy.run_path(str(REPO / "bindings" / "python" / "examples" / "plot_default.py"))
+    out = tmp_path / "mesh.png"
+    res = module["main"](str(out))
+    assert out.stat().st_size > 10_000
+    assert res.summary["positions"] == 360
