@@ -5,11 +5,14 @@
 //!   `InputError`, so every problem is listed with its key, value and allowed range);
 //! - an input file that cannot be read → `FileNotFoundError` / `OSError`;
 //! - a solver failure at a position ([`gearmesh::mesh_cycle::PositionError`]) or an internal
-//!   inconsistency → `RuntimeError`.
+//!   inconsistency → `RuntimeError`;
+//! - an optional package (pandas) that is not installed → `ImportError`.
 
 use gearmesh::mesh_cycle::PositionError;
 use gearmesh::InputError;
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{
+    PyFileNotFoundError, PyImportError, PyOSError, PyRuntimeError, PyValueError,
+};
 use pyo3::PyErr;
 
 /// Everything the binding can fail with (before it is a Python exception).
@@ -25,6 +28,8 @@ pub enum BindError {
     Solve(PositionError),
     /// An invariant of the binding broke (a bug).
     Internal(String),
+    /// An optional Python package is not installed (name, what needs it, the import error).
+    MissingPackage(&'static str, &'static str, PyErr),
     /// A Python exception raised while reading the input (passed through unchanged).
     Py(PyErr),
 }
@@ -80,6 +85,9 @@ impl From<BindError> for PyErr {
             BindError::Solve(e) => PyRuntimeError::new_err(format!("solving the mesh: {e}")),
             BindError::Internal(m) => {
                 PyRuntimeError::new_err(format!("gearmesh internal error: {m}"))
+            }
+            BindError::MissingPackage(name, what, e) => {
+                PyImportError::new_err(format!("{what} needs {name} (pip install {name}): {e}"))
             }
             BindError::Py(e) => e,
         }

@@ -183,11 +183,9 @@ impl RunResult {
     /// pairs_in_zone, then s{k}, force{k}, lsr{k} for each pair column k = 1..P (SI units).
     /// Raises ImportError when pandas is not installed.
     fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let pandas = py.import("pandas").map_err(|e| {
-            pyo3::exceptions::PyImportError::new_err(format!(
-                "Result.to_pandas() needs pandas (pip install pandas): {e}"
-            ))
-        })?;
+        let pandas = py
+            .import("pandas")
+            .map_err(|e| BindError::MissingPackage("pandas", "Result.to_pandas()", e))?;
         let data = PyDict::new(py);
         data.set_item("angle_deg", self.angle_deg.bind(py))?;
         data.set_item("k_mesh", self.k_mesh.bind(py))?;
@@ -214,10 +212,10 @@ impl RunResult {
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let s = self.summary.bind(py);
         let get = |k: &str| -> PyResult<f64> {
-            s.get_item(k)?
-                .map(|v| v.extract())
-                .transpose()?
-                .ok_or_else(|| pyo3::exceptions::PyKeyError::new_err(k.to_string()))
+            Ok(match s.get_item(k)? {
+                Some(v) => v.extract()?,
+                None => f64::NAN,
+            })
         };
         Ok(format!(
             "gearmesh.Result({} positions, K_mesh mean {:.4e} N/m, LSTE p-p {:.4} µm)",
@@ -475,11 +473,38 @@ fn run(py: Python<'_>, config: Option<&Bound<'_, PyAny>>) -> PyResult<RunResult>
     Ok(pair.solve_impl(py, None, None)?)
 }
 
+/// Raises the exception that `errors.rs` maps an engine failure of `kind` ("solve" or "input")
+/// to, so the tests can check the mapping of failures no valid input produces (private).
+#[pyfunction]
+fn _raise_engine_error(kind: &str) -> PyResult<()> {
+    let e = match kind {
+        "solve" => BindError::Solve(gearmesh::mesh_cycle::PositionError {
+            index: 7,
+            angle_deg: 0.175,
+            source: gearmesh::solver::SolveError::NotConverged {
+                residual: 1.5e-3,
+                iterations: 60,
+            },
+        }),
+        "input" => BindError::from(gearmesh::Error::Input(gearmesh::InputError {
+            problems: vec![gearmesh::spec::InputProblem {
+                key: "load.torque_nm".into(),
+                value: "-1".into(),
+                message: "must be a finite number in (0, ∞) N·m".into(),
+                location: None,
+            }],
+        })),
+        other => BindError::BadValue(format!("kind: unknown error kind {other:?}")),
+    };
+    Err(e.into())
+}
+
 /// The native module `gearmesh._gearmesh` (re-exported by the `gearmesh` package).
 #[pymodule]
 fn _gearmesh(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_config, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(_raise_engine_error, m)?)?;
     m.add_class::<RunResult>()?;
     m.add_class::<GearPair>()?;
     m.add("GearmeshWarning", m.py().get_type::<GearmeshWarning>())?;

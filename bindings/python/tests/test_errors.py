@@ -93,3 +93,20 @@ def test_fit_range_warning_is_a_python_warning(deviated_file):
     res = pair.solve()
     assert any("fillet-foundation fit" in w for w in res.warnings)
     assert res.warnings == [w["message"] for w in res.summary["warnings"]]
+
+
+def test_engine_failures_map_to_runtime_error():
+    # No valid input makes the solver fail, so the mapping in errors.rs is driven directly.
+    from gearmesh import _gearmesh
+
+    with pytest.raises(RuntimeError) as info:
+        _gearmesh._raise_engine_error("solve")
+    assert str(info.value) == (
+        "solving the mesh: position 7 (pinion angle 0.175000°): the tooth-pair equilibrium did "
+        "not converge (best residual 1.500e-3 after 60 Newton iterations)"
+    )
+    with pytest.raises(ValueError) as info:
+        _gearmesh._raise_engine_error("input")
+    assert str(info.value) == (
+        "invalid input (1 problem):\n  - load.torque_nm = -1: must be a finite number in (0, ∞) N·m"
+    )
