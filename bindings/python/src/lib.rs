@@ -473,27 +473,34 @@ fn run(py: Python<'_>, config: Option<&Bound<'_, PyAny>>) -> PyResult<RunResult>
     Ok(pair.solve_impl(py, None, None)?)
 }
 
-/// Raises the exception that `errors.rs` maps an engine failure of `kind` ("solve" or "input")
-/// to, so the tests can check the mapping of failures no valid input produces (private).
+/// Raises the exception that `errors.rs` maps a real engine failure of `kind` to, for the
+/// tests (private): "solve" runs the engine's `solve_position` on the default pair with a zero
+/// transmitted force (which the solver refuses; no valid input gets there), "input" validates
+/// a negative torque.
 #[pyfunction]
-fn _raise_engine_error(kind: &str) -> PyResult<()> {
+fn _raise_engine_error(py: Python<'_>, kind: &str) -> PyResult<()> {
+    let spec = InputSpec::paper_table1();
     let e = match kind {
-        "solve" => BindError::Solve(gearmesh::mesh_cycle::PositionError {
-            index: 7,
-            angle_deg: 0.175,
-            source: gearmesh::solver::SolveError::NotConverged {
-                residual: 1.5e-3,
-                iterations: 60,
-            },
-        }),
-        "input" => BindError::from(gearmesh::Error::Input(gearmesh::InputError {
-            problems: vec![gearmesh::spec::InputProblem {
-                key: "load.torque_nm".into(),
-                value: "-1".into(),
-                message: "must be a finite number in (0, ∞) N·m".into(),
-                location: None,
-            }],
-        })),
+        "solve" => {
+            let analysis = config::analysis(&spec)?;
+            let prepared = analysis.prepare();
+            let dev = PreparedDeviations::new(&analysis.pair, &analysis.deviations);
+            let sweep = analysis.sweep;
+            match py
+                .detach(|| gearmesh::mesh_cycle::solve_position(&prepared, &dev, 0.0, &sweep, 7))
+            {
+                Err(e) => BindError::from(e),
+                Ok(_) => BindError::Internal("the solver accepted a zero force".into()),
+            }
+        }
+        "input" => {
+            let mut bad = spec;
+            bad.load.torque_nm = -1.0;
+            match config::analysis(&bad) {
+                Err(e) => e,
+                Ok(_) => BindError::Internal("a negative torque was accepted".into()),
+            }
+        }
         other => BindError::BadValue(format!("kind: unknown error kind {other:?}")),
     };
     Err(e.into())

@@ -96,14 +96,16 @@ def test_fit_range_warning_is_a_python_warning(deviated_file):
 
 
 def test_engine_failures_map_to_runtime_error():
-    # No valid input makes the solver fail, so the mapping in errors.rs is driven directly.
+    # No valid input makes the solver fail, so a real engine failure (zero transmitted force,
+    # refused by the solver) is produced by a private hook and goes through errors.rs.
     from gearmesh import _gearmesh
 
     with pytest.raises(RuntimeError) as info:
         _gearmesh._raise_engine_error("solve")
+    # Position 7 of 360 over the 9° mesh cycle: 7 · 9°/360 = 0.175°.
     assert str(info.value) == (
-        "solving the mesh: position 7 (pinion angle 0.175000°): the tooth-pair equilibrium did "
-        "not converge (best residual 1.500e-3 after 60 Newton iterations)"
+        "solving the mesh: position 7 (pinion angle 0.175000°): invalid equilibrium problem: "
+        "transmitted force must be positive"
     )
     with pytest.raises(ValueError) as info:
         _gearmesh._raise_engine_error("input")
