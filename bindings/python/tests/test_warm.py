@@ -101,3 +101,4 @@ def test_sweep_torque_full_arrays_match_solve():
         np.testing.assert_array_equal(out["k_mesh"][i], res.k_mesh)
         np.testing.assert_array_equal(out["lste"][i], res.lste)
         np.testing.assert_array_equal(out["loaded_pairs"][i], res.loaded_pairs)
+
