@@ -38,6 +38,7 @@ pub mod numerics;
 pub mod solver;
 pub mod spec;
 pub mod stiffness;
+pub mod tolerance;
 pub mod validation;
 
 pub use mesh_cycle::{Summary, Sweep, SweepPoint};

@@ -1,0 +1,474 @@
+//! Tolerance studies: seeded Monte Carlo over the deviations (tip-relief amplitude and length,
+//! profile-error amplitudes and phases), each drawn from a uniform or a band-truncated normal
+//! distribution, reporting per sample and as a distribution the LSTE peak-to-peak and the K_mesh
+//! mean and ripple. This is how a relief robust to manufacturing scatter is chosen.
+//!
+//! Determinism: sample k draws from its own SplitMix64 stream seeded by (seed, k), so the results
+//! do not depend on the order of evaluation; the parallel run (rayon) is bit-identical to the
+//! serial one.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::deviations::{Deviations, PreparedDeviations};
+use crate::geometry::Side;
+use crate::mesh_cycle::{solve_position, PositionError, Sweep};
+use crate::model::PreparedPair;
+use crate::spec::{Analysis, InputProblem};
+
+/// A distribution of one varied parameter, in the parameter's own unit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "distribution", rename_all = "lowercase", deny_unknown_fields)]
+pub enum Distribution {
+    /// Uniform on [low, high].
+    Uniform {
+        /// Lower bound.
+        low: f64,
+        /// Upper bound.
+        high: f64,
+    },
+    /// Normal N(mean, std²) truncated to [low, high] (by rejection).
+    Normal {
+        /// Mean.
+        mean: f64,
+        /// Standard deviation (> 0).
+        std: f64,
+        /// Lower end of the band.
+        low: f64,
+        /// Upper end of the band.
+        high: f64,
+    },
+}
+
+impl Distribution {
+    fn band(&self) -> (f64, f64) {
+        match *self {
+            Self::Uniform { low, high } | Self::Normal { low, high, .. } => (low, high),
+        }
+    }
+
+    fn sample(&self, rng: &mut SplitMix64) -> f64 {
+        match *self {
+            Self::Uniform { low, high } => low + (high - low) * rng.uniform(),
+            Self::Normal {
+                mean,
+                std,
+                low,
+                high,
+            } => {
+                // Rejection keeps the exact truncated normal; the band must hold ≥ ~1e-6 of the
+                // mass (validated: the band must contain the mean or lie within 4σ of it).
+                for _ in 0..10_000_000 {
+                    let v = mean + std * rng.normal();
+                    if (low..=high).contains(&v) {
+                        return v;
+                    }
+                }
+                (low + high) / 2.0
+            }
+        }
+    }
+}
+
+/// One varied parameter (`parameter` is an input key, e.g. `pinion.tip_relief.amplitude_um`,
+/// `gear.tip_relief.length_mm`, `profile_error.harmonics[0].amplitude_um`,
+/// `profile_error.harmonics[2].phase_rad`) with its distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VarySpec {
+    /// The input key of the varied parameter.
+    pub parameter: String,
+    /// Its distribution.
+    #[serde(flatten)]
+    pub distribution: Distribution,
+}
+
+/// `[tolerance]`: a Monte Carlo tolerance study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ToleranceSpec {
+    /// Number of samples.
+    pub samples: i64,
+    /// Seed of the random streams (default 1).
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// The varied parameters (`[[tolerance.vary]]`).
+    pub vary: Vec<VarySpec>,
+}
+
+fn default_seed() -> u64 {
+    1
+}
+
+/// A resolved parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Parameter {
+    /// Tip-relief amplitude of a gear (input µm).
+    ReliefAmplitude(Side),
+    /// Tip-relief length of a gear (input mm).
+    ReliefLength(Side),
+    /// Amplitude of harmonic k of Eq. 23 (input µm).
+    HarmonicAmplitude(usize),
+    /// Phase of harmonic k (rad).
+    HarmonicPhase(usize),
+}
+
+/// A validated study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ToleranceStudy {
+    /// Number of samples.
+    pub samples: usize,
+    /// Seed.
+    pub seed: u64,
+    /// (key, parameter, distribution).
+    pub vary: Vec<(String, Parameter, Distribution)>,
+}
+
+/// Most samples a study may ask for.
+pub const MAX_SAMPLES: i64 = 10_000_000;
+
+fn parse_parameter(key: &str) -> Option<Parameter> {
+    let side = |s: &str| match s {
+        "pinion" => Some(Side::Pinion),
+        "gear" => Some(Side::Gear),
+        _ => None,
+    };
+    if let Some(rest) = key.strip_prefix("profile_error.harmonics[") {
+        let (idx, field) = rest.split_once("].")?;
+        let k: usize = idx.parse().ok()?;
+        return match field {
+            "amplitude_um" => Some(Parameter::HarmonicAmplitude(k)),
+            "phase_rad" => Some(Parameter::HarmonicPhase(k)),
+            _ => None,
+        };
+    }
+    let (g, field) = key.split_once(".tip_relief.")?;
+    match field {
+        "amplitude_um" => Some(Parameter::ReliefAmplitude(side(g)?)),
+        "length_mm" => Some(Parameter::ReliefLength(side(g)?)),
+        _ => None,
+    }
+}
+
+impl ToleranceStudy {
+    /// Validates a study against the analysis it varies (every problem reported).
+    pub fn new(spec: &ToleranceSpec, analysis: &Analysis) -> Result<Self, Vec<InputProblem>> {
+        let mut problems = Vec::new();
+        let mut push = |key: String, value: String, message: String| {
+            problems.push(InputProblem {
+                key,
+                value,
+                message,
+                location: None,
+            });
+        };
+        if !(1..=MAX_SAMPLES).contains(&spec.samples) {
+            push(
+                "tolerance.samples".into(),
+                spec.samples.to_string(),
+                format!("must be an integer in [1, {MAX_SAMPLES}]"),
+            );
+        }
+        if spec.vary.is_empty() {
+            push(
+                "tolerance.vary".into(),
+                String::new(),
+                "list at least one [[tolerance.vary]] parameter".into(),
+            );
+        }
+        let mut vary = Vec::new();
+        for (i, v) in spec.vary.iter().enumerate() {
+            let key = format!("tolerance.vary[{i}]");
+            let Some(param) = parse_parameter(&v.parameter) else {
+                push(
+                    format!("{key}.parameter"),
+                    format!("{:?}", v.parameter),
+                    "must be one of {pinion,gear}.tip_relief.{amplitude_um,length_mm} or profile_error.harmonics[K].{amplitude_um,phase_rad}".into(),
+                );
+                continue;
+            };
+            let d = &analysis.deviations;
+            let present = match param {
+                Parameter::ReliefAmplitude(Side::Pinion)
+                | Parameter::ReliefLength(Side::Pinion) => d.pinion_relief.is_some(),
+                Parameter::ReliefAmplitude(Side::Gear) | Parameter::ReliefLength(Side::Gear) => {
+                    d.gear_relief.is_some()
+                }
+                Parameter::HarmonicAmplitude(k) | Parameter::HarmonicPhase(k) => {
+                    k < d.profile_error.len()
+                }
+            };
+            if !present {
+                push(
+                    format!("{key}.parameter"),
+                    format!("{:?}", v.parameter),
+                    "varies a deviation the input does not define: add it (its value is the nominal, replaced in each sample)".into(),
+                );
+            }
+            let (low, high) = v.distribution.band();
+            if !(low.is_finite() && high.is_finite() && low < high) {
+                push(
+                    format!("{key}.low"),
+                    format!("{low}, high = {high}"),
+                    "the band must be finite with low < high".into(),
+                );
+                continue;
+            }
+            if let Distribution::Normal { mean, std, .. } = v.distribution {
+                if !(std > 0.0 && std.is_finite() && mean.is_finite()) {
+                    push(
+                        format!("{key}.std"),
+                        std.to_string(),
+                        "must be a finite number > 0 (with a finite mean)".into(),
+                    );
+                } else if mean < low - 4.0 * std || mean > high + 4.0 * std {
+                    push(
+                        format!("{key}.mean"),
+                        mean.to_string(),
+                        "the band [low, high] must lie within 4 std of the mean".into(),
+                    );
+                }
+            }
+            // The band must keep every sample physical.
+            let pair = &analysis.pair;
+            let allowed = match param {
+                Parameter::ReliefAmplitude(_) => (0.0, 1e4),
+                Parameter::ReliefLength(side) => {
+                    let g = pair.gear_on(side);
+                    (0.0, (g.tip_radius - g.base_radius) * 1e3)
+                }
+                Parameter::HarmonicAmplitude(_) => (-1e4, 1e4),
+                Parameter::HarmonicPhase(_) => (-1e6, 1e6),
+            };
+            let open_low = matches!(param, Parameter::ReliefLength(_));
+            if low < allowed.0 || (open_low && low <= allowed.0) || high > allowed.1 {
+                push(
+                    format!("{key}.low"),
+                    format!("{low}, high = {high}"),
+                    format!(
+                        "the band must lie within {}{}, {}] for {}",
+                        if open_low { "(" } else { "[" },
+                        allowed.0,
+                        allowed.1,
+                        v.parameter
+                    ),
+                );
+            }
+            vary.push((v.parameter.clone(), param, v.distribution));
+        }
+        if problems.is_empty() {
+            Ok(Self {
+                samples: spec.samples as usize,
+                seed: spec.seed,
+                vary,
+            })
+        } else {
+            Err(problems)
+        }
+    }
+
+    /// The deviations and parameter values of sample k (deterministic in (seed, k)).
+    pub fn sample(&self, base: &Deviations, k: usize) -> (Deviations, Vec<f64>) {
+        let mut rng = SplitMix64::new(self.seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let mut d = base.clone();
+        let mut values = Vec::with_capacity(self.vary.len());
+        for (_, param, dist) in &self.vary {
+            let v = dist.sample(&mut rng);
+            values.push(v);
+            match *param {
+                Parameter::ReliefAmplitude(side) => {
+                    relief(&mut d, side).map_or((), |r| r.amplitude = v * 1e-6)
+                }
+                Parameter::ReliefLength(side) => {
+                    relief(&mut d, side).map_or((), |r| r.length = v * 1e-3)
+                }
+                Parameter::HarmonicAmplitude(i) => d.profile_error[i].amplitude = v * 1e-6,
+                Parameter::HarmonicPhase(i) => d.profile_error[i].phase = v,
+            }
+        }
+        (d, values)
+    }
+}
+
+fn relief(d: &mut Deviations, side: Side) -> Option<&mut crate::deviations::TipRelief> {
+    match side {
+        Side::Pinion => d.pinion_relief.as_mut(),
+        Side::Gear => d.gear_relief.as_mut(),
+    }
+}
+
+/// The outcome of one sample.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SampleResult {
+    /// Sample index.
+    pub index: usize,
+    /// The drawn values, in the order of `vary`, in the parameters' input units.
+    pub values: Vec<f64>,
+    /// Peak-to-peak LSTE (µm).
+    pub lste_pp_um: f64,
+    /// Mean K_mesh (N/m).
+    pub k_mesh_mean_n_per_m: f64,
+    /// K_mesh ripple max − min (N/m).
+    pub k_mesh_ripple_n_per_m: f64,
+}
+
+/// Percentiles and moments of one metric over the samples.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Distribution1 {
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation (n − 1).
+    pub std: f64,
+    /// Minimum.
+    pub min: f64,
+    /// 5th percentile.
+    pub p5: f64,
+    /// Median.
+    pub p50: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+impl Distribution1 {
+    /// Statistics of `values` (percentiles by linear interpolation between order statistics).
+    pub fn of(values: &[f64]) -> Self {
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        let pct = |p: f64| {
+            if n == 1 {
+                return v[0];
+            }
+            let x = p * (n - 1) as f64;
+            let (i, f) = (x.floor() as usize, x - x.floor());
+            if i + 1 < n {
+                v[i] + f * (v[i + 1] - v[i])
+            } else {
+                v[n - 1]
+            }
+        };
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let var = if n > 1 {
+            v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+        } else {
+            0.0
+        };
+        Self {
+            mean,
+            std: var.sqrt(),
+            min: v[0],
+            p5: pct(0.05),
+            p50: pct(0.5),
+            p95: pct(0.95),
+            max: v[n - 1],
+        }
+    }
+}
+
+/// A finished study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ToleranceResult {
+    /// Every sample, in index order.
+    pub samples: Vec<SampleResult>,
+    /// Distribution of the LSTE peak-to-peak (µm).
+    pub lste_pp_um: Distribution1,
+    /// Distribution of the mean K_mesh (N/m).
+    pub k_mesh_mean_n_per_m: Distribution1,
+    /// Distribution of the K_mesh ripple (N/m).
+    pub k_mesh_ripple_n_per_m: Distribution1,
+}
+
+/// Solves one sample over one mesh cycle of `sweep` (constant memory).
+pub fn run_sample(
+    prepared: &PreparedPair,
+    study: &ToleranceStudy,
+    base: &Deviations,
+    force: f64,
+    sweep: &Sweep,
+    k: usize,
+) -> Result<SampleResult, PositionError> {
+    let (dev, values) = study.sample(base, k);
+    let dev = PreparedDeviations::new(prepared.pair(), &dev);
+    let one = Sweep {
+        positions_per_cycle: sweep.positions_per_cycle,
+        cycles: 1,
+    };
+    let (mut kmin, mut kmax, mut ksum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
+    let (mut lmin, mut lmax) = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 0..one.len() {
+        let r = solve_position(prepared, &dev, force, &one, i)?.result;
+        kmin = kmin.min(r.k_mesh);
+        kmax = kmax.max(r.k_mesh);
+        ksum += r.k_mesh;
+        lmin = lmin.min(r.lste);
+        lmax = lmax.max(r.lste);
+    }
+    Ok(SampleResult {
+        index: k,
+        values,
+        lste_pp_um: (lmax - lmin) * 1e6,
+        k_mesh_mean_n_per_m: ksum / one.len() as f64,
+        k_mesh_ripple_n_per_m: kmax - kmin,
+    })
+}
+
+/// Runs the study; `parallel` uses every rayon thread (results identical to the serial run).
+pub fn run_study(
+    prepared: &PreparedPair,
+    study: &ToleranceStudy,
+    base: &Deviations,
+    force: f64,
+    sweep: &Sweep,
+    parallel: bool,
+) -> Result<ToleranceResult, PositionError> {
+    let one = |k| run_sample(prepared, study, base, force, sweep, k);
+    let samples: Vec<SampleResult> = if parallel {
+        (0..study.samples)
+            .into_par_iter()
+            .map(one)
+            .collect::<Result<_, _>>()?
+    } else {
+        (0..study.samples).map(one).collect::<Result<_, _>>()?
+    };
+    let pick =
+        |f: fn(&SampleResult) -> f64| Distribution1::of(&samples.iter().map(f).collect::<Vec<_>>());
+    Ok(ToleranceResult {
+        lste_pp_um: pick(|s| s.lste_pp_um),
+        k_mesh_mean_n_per_m: pick(|s| s.k_mesh_mean_n_per_m),
+        k_mesh_ripple_n_per_m: pick(|s| s.k_mesh_ripple_n_per_m),
+        samples,
+    })
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a tiny, fast, well-distributed seeded generator.
+#[derive(Debug, Clone)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    /// A stream from `seed`.
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform on [0, 1) with 53 random bits.
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Standard normal by the Box–Muller transform.
+    pub fn normal(&mut self) -> f64 {
+        let u1 = 1.0 - self.uniform(); // (0, 1]
+        let u2 = self.uniform();
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    }
+}
