@@ -2,6 +2,7 @@
 
 use std::io::Write;
 
+use gearmesh::geometry::GearPair;
 use gearmesh::model::PairResult;
 use gearmesh::{Analysis, PreparedPair, Summary, SweepPoint};
 
@@ -169,8 +170,7 @@ impl<W: Write> ComponentsCsv<W> {
 }
 
 /// The geometry block of `summary.json` and `gearmesh check` (mm, degrees).
-pub fn geometry_json(prepared: &PreparedPair) -> serde_json::Value {
-    let p = prepared.pair();
+pub fn geometry_json(p: &GearPair) -> serde_json::Value {
     let gear = |g: &gearmesh::geometry::Gear| {
         serde_json::json!({
             "teeth": g.teeth,
@@ -213,7 +213,7 @@ pub fn write_summary_json<W: Write>(
     obj.insert("mesh_force_n".into(), serde_json::json!(analysis.force()));
     obj.insert("positions".into(), serde_json::json!(analysis.sweep.len()));
     obj.insert("settings".into(), serde_json::to_value(analysis.settings)?);
-    obj.insert("geometry".into(), geometry_json(prepared));
+    obj.insert("geometry".into(), geometry_json(prepared.pair()));
     obj.insert(
         "warnings".into(),
         serde_json::to_value(prepared.warnings())?,
@@ -224,4 +224,358 @@ pub fn write_summary_json<W: Write>(
         serde_json::json!(env!("CARGO_PKG_VERSION")),
     );
     serde_json::to_writer_pretty(w, &v)
+}
+
+/// Pair columns a result table needs: the pairs in the zone at θ_loc = 0, the most over the cycle.
+pub fn pair_columns(p: &GearPair) -> usize {
+    let tol = 1e-9 * p.base_pitch;
+    let mut n = 0;
+    while n < gearmesh::solver::MAX_PAIRS && p.s_a + n as f64 * p.base_pitch <= p.s_e + tol {
+        n += 1;
+    }
+    n.max(1)
+}
+
+/// Streams `study.csv` (long format): `variant,value,index,angle_deg,k_mesh_n_per_m,nste_um,
+/// lste_um,loaded_pairs,lsr1…lsrK` (load share blank outside the zone).
+pub struct StudyCsv<W: Write> {
+    out: csv::Writer<W>,
+    pair_columns: usize,
+}
+
+/// Fixed columns of `study.csv` before the `lsr{k}` columns.
+pub const STUDY_COLUMNS: [&str; 8] = [
+    "variant",
+    "value",
+    "index",
+    "angle_deg",
+    "k_mesh_n_per_m",
+    "nste_um",
+    "lste_um",
+    "loaded_pairs",
+];
+
+impl<W: Write> StudyCsv<W> {
+    /// Writes the header.
+    pub fn new(w: W, pair_columns: usize) -> csv::Result<Self> {
+        let mut out = csv::Writer::from_writer(w);
+        let mut header: Vec<String> = STUDY_COLUMNS.map(String::from).to_vec();
+        header.extend((1..=pair_columns).map(|k| format!("lsr{k}")));
+        out.write_record(&header)?;
+        Ok(Self { out, pair_columns })
+    }
+
+    /// Writes one position of variant `variant` with study value `value`.
+    pub fn push(&mut self, variant: usize, value: &str, p: &SweepPoint) -> csv::Result<()> {
+        let r = &p.result;
+        let mut row = vec![
+            variant.to_string(),
+            value.to_string(),
+            p.index.to_string(),
+            num(p.theta.to_degrees()),
+            num(r.k_mesh),
+            num(r.nste * 1e6),
+            num(r.lste * 1e6),
+            r.loaded_pairs.to_string(),
+        ];
+        for k in 0..self.pair_columns {
+            row.push(
+                r.pairs()
+                    .get(k)
+                    .map(|pr| num(pr.load_share))
+                    .unwrap_or_default(),
+            );
+        }
+        self.out.write_record(&row)
+    }
+
+    /// Flushes.
+    pub fn finish(mut self) -> std::io::Result<()> {
+        self.out.flush()
+    }
+}
+
+/// Columns of `study_summary.csv` (and of the printed table).
+pub const STUDY_SUMMARY_COLUMNS: [&str; 11] = [
+    "variant",
+    "key",
+    "value",
+    "k_mesh_mean_n_per_m",
+    "k_mesh_min_n_per_m",
+    "k_mesh_max_n_per_m",
+    "lste_mean_um",
+    "lste_pp_um",
+    "nste_pp_um",
+    "contact_ratio",
+    "multi_contact_fraction",
+];
+
+/// Writes `study_summary.csv`: one row per variant.
+pub fn write_study_summary<W: Write>(
+    w: W,
+    key: &str,
+    results: &[crate::runner::VariantResult],
+) -> csv::Result<()> {
+    let mut out = csv::Writer::from_writer(w);
+    out.write_record(STUDY_SUMMARY_COLUMNS)?;
+    for r in results {
+        let s = &r.summary;
+        out.write_record([
+            r.number.to_string(),
+            key.to_string(),
+            r.value.clone(),
+            num(s.k_mesh_mean_n_per_m),
+            num(s.k_mesh_min_n_per_m),
+            num(s.k_mesh_max_n_per_m),
+            num(s.lste_mean_um),
+            num(s.lste_pp_um),
+            num(s.nste_pp_um),
+            num(s.contact_ratio),
+            num(s.multi_contact_fraction),
+        ])?;
+    }
+    out.flush()?;
+    Ok(())
+}
+
+/// The per-variant summary as an aligned text table (printed after a study).
+pub fn study_table(key: &str, results: &[crate::runner::VariantResult]) -> String {
+    let header = [
+        "variant".to_string(),
+        key.to_string(),
+        "K_mean (N/m)".into(),
+        "K_min (N/m)".into(),
+        "K_max (N/m)".into(),
+        "LSTE mean (µm)".into(),
+        "LSTE p-p (µm)".into(),
+    ];
+    let rows: Vec<[String; 7]> = results
+        .iter()
+        .map(|r| {
+            let s = &r.summary;
+            [
+                r.number.to_string(),
+                r.value.clone(),
+                format!("{:.4e}", s.k_mesh_mean_n_per_m),
+                format!("{:.4e}", s.k_mesh_min_n_per_m),
+                format!("{:.4e}", s.k_mesh_max_n_per_m),
+                format!("{:.4}", s.lste_mean_um),
+                format!("{:.4}", s.lste_pp_um),
+            ]
+        })
+        .collect();
+    let mut width = header.clone().map(|h| h.chars().count());
+    for r in &rows {
+        for (w, c) in width.iter_mut().zip(r) {
+            *w = (*w).max(c.chars().count());
+        }
+    }
+    let line = |cells: &[String]| {
+        cells
+            .iter()
+            .zip(width)
+            .map(|(c, w)| format!("{c:>w$}"))
+            .collect::<Vec<_>>()
+            .join("  ")
+            .trim_end()
+            .to_string()
+    };
+    let mut out = line(&header) + "\n";
+    for r in &rows {
+        out += &line(r);
+        out.push('\n');
+    }
+    out
+}
+
+/// Writes `table.csv` (`--export table`): K_mesh, NSTE and LSTE on the uniform grid
+/// θ_j = j·(2π/z_p)/M, j = 0 … M, over one mesh cycle; the last row (θ = 2π/z_p) repeats the
+/// first so that linear interpolation needs no wrap-around. A study prefixes `variant,value`.
+pub fn write_table<W: Write>(
+    w: W,
+    results: &[crate::runner::VariantResult],
+    study: bool,
+) -> csv::Result<()> {
+    let mut out = csv::Writer::from_writer(w);
+    let mut header = Vec::new();
+    if study {
+        header.extend(["variant", "value"]);
+    }
+    header.extend(TABLE_COLUMNS);
+    out.write_record(&header)?;
+    for r in results {
+        let (_, k, n, l) = r.uniform_cycle();
+        let m = k.len();
+        for j in 0..=m {
+            let jj = j % m.max(1);
+            let theta = j as f64 / m as f64 * r.cycle_angle;
+            let mut row = Vec::new();
+            if study {
+                row.extend([r.number.to_string(), r.value.clone()]);
+            }
+            row.extend([
+                num(theta),
+                num(theta.to_degrees()),
+                num(k[jj]),
+                num(n[jj]),
+                num(l[jj]),
+            ]);
+            out.write_record(&row)?;
+        }
+    }
+    out.flush()?;
+    Ok(())
+}
+
+/// Columns of `table.csv`.
+pub const TABLE_COLUMNS: [&str; 5] = [
+    "theta_rad",
+    "angle_deg",
+    "k_mesh_n_per_m",
+    "nste_um",
+    "lste_um",
+];
+
+/// Writes `fourier.json` (`--export fourier:N`): the first N harmonics of K_mesh, NSTE and LSTE
+/// over one mesh cycle for every variant (see [`crate::fourier`] for the series).
+pub fn write_fourier<W: Write>(
+    w: W,
+    results: &[crate::runner::VariantResult],
+    harmonics: usize,
+    study_key: Option<&str>,
+) -> serde_json::Result<()> {
+    let variants: Vec<serde_json::Value> = results
+        .iter()
+        .map(|r| {
+            let (_, k, n, l) = r.uniform_cycle();
+            let (zp, zg) = r.teeth;
+            serde_json::json!({
+                "variant": r.number,
+                "value": r.value,
+                "pinion_teeth": zp,
+                "gear_teeth": zg,
+                "mesh_cycle_angle_rad": r.cycle_angle,
+                "samples": k.len(),
+                "k_mesh_n_per_m": crate::fourier::series(&k, harmonics, zp, zg),
+                "nste_um": crate::fourier::series(&n, harmonics, zp, zg),
+                "lste_um": crate::fourier::series(&l, harmonics, zp, zg),
+            })
+        })
+        .collect();
+    let v = serde_json::json!({
+        "gearmesh_version": env!("CARGO_PKG_VERSION"),
+        "definition": "x(theta) = mean + sum_h [cos_h cos(h z_p theta) + sin_h sin(h z_p theta)], theta = pinion angle (rad), theta = 0 where a tooth pair enters contact at A; amplitude_h cos(h z_p theta - phase_h) is the same term",
+        "revolution": "every tooth pair is modelled alike, so the excitation repeats every mesh cycle: over one pinion (gear) revolution its only orders are order_pinion = h z_p (order_gear = h z_g) with these coefficients; all other orders are zero",
+        "harmonics": harmonics,
+        "study_key": study_key,
+        "variants": variants,
+    });
+    serde_json::to_writer_pretty(w, &v)
+}
+
+/// Streams `result.json` (`--format json`): every position of every variant with its summary,
+/// geometry, settings, warnings and input.
+pub struct JsonResult<W: Write> {
+    w: W,
+    first_variant: bool,
+    first_point: bool,
+}
+
+impl<W: Write> JsonResult<W> {
+    /// Writes the opening of the document.
+    pub fn new(mut w: W, study: Option<&crate::config::Study>) -> std::io::Result<Self> {
+        let study = study.map(|s| {
+            serde_json::json!({
+                "key": s.key,
+                "values": s.values.iter().map(crate::config::value_text).collect::<Vec<_>>(),
+            })
+        });
+        write!(
+            w,
+            "{{\"gearmesh_version\":{},\"study\":{},\"variants\":[",
+            serde_json::json!(env!("CARGO_PKG_VERSION")),
+            serde_json::Value::from(study)
+        )?;
+        Ok(Self {
+            w,
+            first_variant: true,
+            first_point: true,
+        })
+    }
+
+    /// Opens a variant.
+    pub fn begin_variant(&mut self, number: usize, value: &str) -> std::io::Result<()> {
+        if !self.first_variant {
+            self.w.write_all(b",")?;
+        }
+        self.first_variant = false;
+        self.first_point = true;
+        write!(
+            self.w,
+            "\n{{\"variant\":{number},\"value\":{},\"points\":[",
+            serde_json::json!(value)
+        )
+    }
+
+    /// Writes one position.
+    pub fn push(&mut self, p: &SweepPoint) -> std::io::Result<()> {
+        let r = &p.result;
+        let pairs: Vec<serde_json::Value> = r
+            .pairs()
+            .iter()
+            .map(|pr| {
+                serde_json::json!({
+                    "s_mm": pr.s * 1e3,
+                    "force_n": pr.force,
+                    "load_share": pr.load_share,
+                    "loaded": pr.loaded,
+                })
+            })
+            .collect();
+        let v = serde_json::json!({
+            "index": p.index,
+            "angle_deg": p.theta.to_degrees(),
+            "k_mesh_n_per_m": r.k_mesh,
+            "nste_um": r.nste * 1e6,
+            "lste_um": r.lste * 1e6,
+            "loaded_pairs": r.loaded_pairs,
+            "pairs": pairs,
+        });
+        if !self.first_point {
+            self.w.write_all(b",")?;
+        }
+        self.first_point = false;
+        self.w.write_all(b"\n")?;
+        serde_json::to_writer(&mut self.w, &v)?;
+        Ok(())
+    }
+
+    /// Closes a variant with its summary and context.
+    pub fn end_variant(
+        &mut self,
+        analysis: &Analysis,
+        summary: &Summary,
+        warnings: &[gearmesh::Warning],
+        input: &gearmesh::InputSpec,
+    ) -> std::io::Result<()> {
+        let rest = serde_json::json!({
+            "summary": summary,
+            "torque_nm": analysis.torque,
+            "mesh_force_n": analysis.force(),
+            "positions": analysis.sweep.len(),
+            "settings": analysis.settings,
+            "geometry": geometry_json(&analysis.pair),
+            "warnings": warnings,
+            "input": input,
+        });
+        // `rest` is an object: splice its members after "points".
+        let text = serde_json::to_string(&rest)?;
+        write!(self.w, "\n],{}", &text[1..])
+    }
+
+    /// Closes the document.
+    pub fn finish(mut self) -> std::io::Result<()> {
+        self.w.write_all(b"\n]}\n")?;
+        self.w.flush()
+    }
 }

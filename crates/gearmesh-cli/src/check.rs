@@ -1,0 +1,187 @@
+//! `gearmesh check CONFIG`: validates the input (and every study variant) and prints the derived
+//! geometry, the path of contact, the contact ratio and the fitted-range warnings, without
+//! solving.
+//!
+//! Extending `check` with a further output (such as a tooth-outline writer, `--tooth-outline
+//! DIR`): add the option to [`CheckArgs`] and act on it in [`run`] after the report is printed;
+//! [`run`] hands every validated [`crate::config::Variant`] over, so the option sees the same
+//! inputs the report describes.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use gearmesh::geometry::Gear;
+
+use crate::config::{Loaded, Variant};
+use crate::Failure;
+
+/// Output format of `check`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CheckFormat {
+    /// A table for people.
+    Text,
+    /// One JSON document for scripts.
+    Json,
+}
+
+/// Arguments of `gearmesh check`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CheckArgs {
+    /// Input file (TOML). Without it, the built-in default case (the paper's Table 1 pair).
+    pub config: Option<PathBuf>,
+    /// Report format.
+    #[arg(long, value_enum, default_value_t = CheckFormat::Text)]
+    pub format: CheckFormat,
+}
+
+/// Validates and prints the report (to `out`).
+pub fn run(args: &CheckArgs, out: &mut dyn std::io::Write) -> Result<(), Failure> {
+    let loaded = crate::config::load(args.config.as_deref())?;
+    let text = match args.format {
+        CheckFormat::Text => report_text(&loaded),
+        CheckFormat::Json => {
+            serde_json::to_string_pretty(&report_json(&loaded)).map_err(anyhow::Error::from)? + "\n"
+        }
+    };
+    crate::cli::print(out, &text)?;
+    Ok(())
+}
+
+/// The report of every variant as JSON.
+pub fn report_json(loaded: &Loaded) -> serde_json::Value {
+    let variants: Vec<serde_json::Value> = loaded
+        .variants
+        .iter()
+        .map(|v| {
+            let a = &v.analysis;
+            let prepared = a.prepare();
+            serde_json::json!({
+                "variant": v.number,
+                "value": v.value_text(),
+                "geometry": crate::export::geometry_json(&a.pair),
+                "torque_nm": a.torque,
+                "mesh_force_n": a.force(),
+                "positions": a.sweep.len(),
+                "settings": a.settings,
+                "warnings": prepared.warnings(),
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "valid": true,
+        "study": loaded.study.as_ref().map(|s| serde_json::json!({
+            "key": s.key,
+            "values": s.values.iter().map(crate::config::value_text).collect::<Vec<_>>(),
+        })),
+        "variants": variants,
+    })
+}
+
+/// The report of every variant as text.
+pub fn report_text(loaded: &Loaded) -> String {
+    let mut s = String::new();
+    match &loaded.study {
+        Some(st) => {
+            let _ = writeln!(
+                s,
+                "input is valid: study of {} with {} variants\n",
+                st.key,
+                loaded.variants.len()
+            );
+        }
+        None => s.push_str("input is valid\n\n"),
+    }
+    for v in &loaded.variants {
+        if let Some(st) = &loaded.study {
+            let _ = writeln!(
+                s,
+                "── variant {}: {} = {}",
+                v.number,
+                st.key,
+                v.value_text()
+            );
+        }
+        variant_text(&mut s, v);
+        s.push('\n');
+    }
+    s
+}
+
+fn variant_text(s: &mut String, v: &Variant) {
+    let a = &v.analysis;
+    let p = &a.pair;
+    let mm = |x: f64| format!("{:.4}", x * 1e3);
+    let row = |s: &mut String, name: &str, f: &dyn Fn(&Gear) -> String| {
+        let _ = writeln!(s, "  {name:<28}{:>12}{:>12}", f(&p.pinion), f(&p.gear));
+    };
+    let _ = writeln!(s, "  {:<28}{:>12}{:>12}", "", "pinion", "gear");
+    row(s, "teeth z", &|g| g.teeth.to_string());
+    row(s, "profile shift x", &|g| format!("{}", g.profile_shift));
+    row(s, "pitch radius R (mm)", &|g| mm(g.pitch_radius));
+    row(s, "base radius R_b (mm)", &|g| mm(g.base_radius));
+    row(s, "tip radius R_a (mm)", &|g| mm(g.tip_radius));
+    row(s, "root radius R_f (mm)", &|g| mm(g.root_radius));
+    row(s, "bore radius r_int (mm)", &|g| mm(g.bore_radius));
+    row(s, "root thickness (mm)", &|g| mm(g.root_thickness));
+    row(s, "rim ratio (R_f − r_int)/h", &|g| {
+        let h = g.tip_radius - g.root_radius;
+        format!("{:.3}", (g.root_radius - g.bore_radius) / h)
+    });
+    row(s, "root below base circle", &|g| {
+        if g.root_radius < g.base_radius {
+            "yes"
+        } else {
+            "no"
+        }
+        .to_string()
+    });
+    let _ = writeln!(
+        s,
+        "  centre distance a = {} mm, working pressure angle α_w = {:.4}°, face width W = {} mm",
+        mm(p.center_distance),
+        p.working_pressure_angle.to_degrees(),
+        mm(p.face_width)
+    );
+    let _ = writeln!(
+        s,
+        "  line of action: N1N2 = {} mm, contact from s_A = {} mm to s_E = {} mm (length {} mm), base pitch p_b = {} mm",
+        mm(p.n1n2),
+        mm(p.s_a),
+        mm(p.s_e),
+        mm(p.s_e - p.s_a),
+        mm(p.base_pitch)
+    );
+    let eps = p.contact_ratio;
+    let frac = eps - eps.floor();
+    let n = eps.floor() as u32;
+    let _ = writeln!(
+        s,
+        "  contact ratio ε = {eps:.4}: {} pairs over {:.1} % of the mesh cycle, {} over {:.1} %",
+        n + 1,
+        100.0 * frac,
+        n,
+        100.0 * (1.0 - frac)
+    );
+    let _ = writeln!(
+        s,
+        "  load: T0 = {} N·m on the pinion, F = T0/R_bp = {:.2} N along the line of action",
+        a.torque,
+        a.force()
+    );
+    let _ = writeln!(
+        s,
+        "  sweep: {} positions per mesh cycle × {} cycles = {} positions (Δθ = {:.6}°)",
+        a.sweep.positions_per_cycle,
+        a.sweep.cycles,
+        a.sweep.len(),
+        p.mesh_cycle_angle().to_degrees() / a.sweep.positions_per_cycle as f64
+    );
+    let prepared = a.prepare();
+    if prepared.warnings().is_empty() {
+        s.push_str("  warnings: none\n");
+    } else {
+        for w in prepared.warnings() {
+            let _ = writeln!(s, "  warning [{}]: {}", w.code, w.message);
+        }
+    }
+}

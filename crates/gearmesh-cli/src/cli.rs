@@ -1,0 +1,467 @@
+//! The command-line interface: argument definitions (the source of `--help` and of the shell
+//! completions) and the `run` command that ties loading, solving, exporting and plotting.
+
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+
+use crate::check::CheckArgs;
+use crate::config::{Loaded, Variant};
+use crate::runner::{Progress, VariantResult};
+use crate::{export, output_dir, plots, runner, Failure};
+
+/// The `gearmesh` command.
+#[derive(Debug, Parser)]
+#[command(
+    name = "gearmesh",
+    version,
+    about = "Spur-gear mesh stiffness, static transmission error and load sharing (Chen et al. 2020 model)",
+    long_about = "Spur-gear mesh stiffness, static transmission error and load sharing by the analytical model of \
+Chen, Zhou, Zhai & Wang (Mech. Mach. Theory 149, 2020, 103838).\n\n\
+Start with `gearmesh run` (the built-in default case), `gearmesh example > pair.toml` (a complete commented \
+input file) and `gearmesh check pair.toml`.\n\n\
+Exit codes: 0 success, 2 invalid input, 1 any other failure."
+)]
+pub struct Cli {
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Solve the mesh over the sweep; write results, figures and exports into the output folder.
+    Run(RunArgs),
+    /// Validate an input file and print the derived geometry and contact ratio, without solving.
+    Check(CheckArgs),
+    /// Print a complete commented input file (every key, its default and unit) that runs unchanged.
+    Example,
+    /// Print the Markdown reference of the input keys and output columns.
+    Reference,
+    /// Print a shell completion script (e.g. `gearmesh completions bash > /etc/bash_completion.d/gearmesh`).
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+}
+
+/// An export requested with `--export`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Export {
+    /// `fourier:N`: the first N harmonics of K_mesh, NSTE and LSTE over a mesh cycle.
+    Fourier(usize),
+    /// `table`: K_mesh, NSTE and LSTE on a uniform angle grid over a mesh cycle.
+    Table,
+}
+
+impl std::str::FromStr for Export {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s == "table" {
+            return Ok(Self::Table);
+        }
+        if let Some(n) = s.strip_prefix("fourier:") {
+            return match n.parse::<usize>() {
+                Ok(n) if n >= 1 => Ok(Self::Fourier(n)),
+                _ => Err(format!(
+                    "`{n}` is not a number of harmonics: use fourier:N with an integer N ≥ 1, e.g. fourier:10"
+                )),
+            };
+        }
+        Err("expected `fourier:N` (N harmonics, e.g. fourier:10) or `table`".into())
+    }
+}
+
+/// Format of the full result.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// mesh.csv and components.csv (study.csv for a study) and a one-line summary on stdout.
+    Csv,
+    /// Also result.json (every position, summary, geometry, settings, input), printed on stdout.
+    Json,
+}
+
+/// Arguments of `gearmesh run`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// Input file (TOML). Without it, the built-in default: the paper's Table 1 pair,
+    /// r_int = 6 mm, T0 = 40 N·m, nonlinear contact, coupling on, 360 positions.
+    pub config: Option<PathBuf>,
+    /// Output folder (replaced if it holds an earlier gearmesh result; refused otherwise).
+    #[arg(long, short, default_value = "gearmesh-out")]
+    pub out: PathBuf,
+    /// Extra exports for dynamic models: `fourier:N` (fourier.json, the first N harmonics of
+    /// K_mesh and the transmission errors over a mesh cycle) or `table` (table.csv on a uniform
+    /// angle grid). Repeat for both.
+    #[arg(long, value_name = "fourier:N|table")]
+    pub export: Vec<Export>,
+    /// Format of the full result: `json` also writes result.json and prints it on stdout.
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    pub format: Format,
+    /// Skip the figures (faster for very long sweeps).
+    #[arg(long)]
+    pub no_plots: bool,
+    /// Print nothing but errors (no progress bar, summary or warnings).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Writes `text` to `out`; a closed pipe (`gearmesh example | head`) is not an error.
+pub fn print(out: &mut dyn Write, text: &str) -> anyhow::Result<()> {
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
+}
+
+/// The indicatif bar: drawn on stderr only after the run has taken half a second, only when
+/// stderr is a terminal, never with `--quiet`.
+struct Bar {
+    bar: indicatif::ProgressBar,
+    start: Instant,
+    allowed: bool,
+    shown: bool,
+}
+
+impl Bar {
+    fn new(total: u64, quiet: bool) -> Self {
+        let bar = indicatif::ProgressBar::with_draw_target(
+            Some(total),
+            indicatif::ProgressDrawTarget::hidden(),
+        );
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {human_pos}/{human_len} positions ({per_sec}, {eta} left)",
+        ) {
+            bar.set_style(style);
+        }
+        Self {
+            bar,
+            start: Instant::now(),
+            allowed: !quiet && std::io::stderr().is_terminal(),
+            shown: false,
+        }
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl Progress for Bar {
+    fn advance(&mut self, n: u64) {
+        self.bar.inc(n);
+        if self.allowed && !self.shown && self.start.elapsed() > Duration::from_millis(500) {
+            self.bar
+                .set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            self.shown = true;
+        }
+    }
+}
+
+/// The settings line under each figure title, leaving out what the study varies.
+pub fn settings_line(v: &Variant, study_key: Option<&str>) -> String {
+    let a = &v.analysis;
+    let p = &a.pair;
+    let varied = |keys: &[&str]| {
+        study_key.is_some_and(|k| {
+            keys.iter()
+                .any(|s| k == *s || k.ends_with(&format!(".{s}")))
+        })
+    };
+    let mut items = Vec::new();
+    let f = |x: f64| format!("{}", (x * 1e4).round() / 1e4);
+    if !varied(&["teeth"]) {
+        items.push(format!("z = {}/{}", p.pinion.teeth, p.gear.teeth));
+    }
+    if !varied(&["module_mm"]) {
+        items.push(format!("m = {} mm", f(p.module * 1e3)));
+    }
+    if !varied(&["pressure_angle_deg"]) {
+        items.push(format!("α₀ = {}°", f(p.pressure_angle.to_degrees())));
+    }
+    if !varied(&["face_width_mm"]) {
+        items.push(format!("W = {} mm", f(p.face_width * 1e3)));
+    }
+    if !varied(&["profile_shift"]) && (p.pinion.profile_shift != 0.0 || p.gear.profile_shift != 0.0)
+    {
+        items.push(format!(
+            "x = {}/{}",
+            f(p.pinion.profile_shift),
+            f(p.gear.profile_shift)
+        ));
+    }
+    if !varied(&["bore_radius_mm"]) {
+        items.push(format!(
+            "r_int = {}/{} mm",
+            f(p.pinion.bore_radius * 1e3),
+            f(p.gear.bore_radius * 1e3)
+        ));
+    }
+    if !varied(&["torque_nm"]) {
+        items.push(format!("T₀ = {} N·m", f(a.torque)));
+    }
+    let d = &a.deviations;
+    if !varied(&["amplitude_um", "length_mm", "length_measure", "shape"]) {
+        let ca = |r: &Option<gearmesh::deviations::TipRelief>| r.map_or(0.0, |r| r.amplitude * 1e6);
+        if d.pinion_relief.is_some() || d.gear_relief.is_some() {
+            items.push(format!(
+                "tip relief {}/{} µm",
+                f(ca(&d.pinion_relief)),
+                f(ca(&d.gear_relief))
+            ));
+        }
+    }
+    let s = &a.settings;
+    if !varied(&["contact"]) {
+        items.push(format!("{:?} contact", s.contact).to_lowercase());
+    }
+    if !varied(&["coupling"]) {
+        items.push(format!(
+            "coupling {}",
+            if s.coupling { "on" } else { "off" }
+        ));
+    }
+    if !varied(&[
+        "teeth",
+        "profile_shift",
+        "addendum_coeff",
+        "module_mm",
+        "pressure_angle_deg",
+    ]) {
+        items.push(format!("ε = {:.3}", p.contact_ratio));
+    }
+    items.join(", ")
+}
+
+/// Checks the requested exports against the sweeps before anything is solved.
+fn check_exports(args: &RunArgs, loaded: &Loaded) -> Result<(), Failure> {
+    for e in &args.export {
+        if let Export::Fourier(n) = e {
+            for v in &loaded.variants {
+                let ppc = v.analysis.sweep.positions_per_cycle;
+                let stride = ppc.div_ceil(runner::MAX_CYCLE_SAMPLES);
+                let m = ppc / stride;
+                let max = crate::fourier::max_harmonics(m);
+                if *n > max {
+                    return Err(Failure::input(
+                        "--export",
+                        &format!("fourier:{n}"),
+                        format!(
+                            "asks for more harmonics than {m} samples per mesh cycle resolve (at most {max} = ⌊(M − 1)/2⌋); raise sweep.positions_per_cycle or ask for fewer"
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// What `run` reports back (for the summary line and tests).
+#[derive(Debug)]
+pub struct RunOutcome {
+    /// One result per variant.
+    pub results: Vec<VariantResult>,
+    /// Files written into the output folder, sorted.
+    pub files: Vec<String>,
+}
+
+/// `gearmesh run`: loads, validates everything up front, solves every variant while streaming
+/// the results into a staging folder, draws the figures, writes the exports and moves the
+/// folder into place. Prints to `out` (stdout) unless `--quiet`.
+pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
+    let loaded = crate::config::load(args.config.as_deref())?;
+    check_exports(args, &loaded)?;
+    let staging = output_dir::Staging::new(&args.out)?;
+    let total: u64 = loaded
+        .variants
+        .iter()
+        .map(|v| v.analysis.sweep.len() as u64)
+        .sum();
+    let mut bar = Bar::new(total, args.quiet);
+    let study_key = loaded.study.as_ref().map(|s| s.key.as_str());
+    let mut json = match args.format {
+        Format::Json => Some(
+            export::JsonResult::new(staging.create("result.json")?, loaded.study.as_ref())
+                .context("writing result.json")?,
+        ),
+        Format::Csv => None,
+    };
+    let mut results = Vec::new();
+    if loaded.study.is_none() {
+        let v = &loaded.variants[0];
+        let cols = export::pair_columns(&v.analysis.pair);
+        let mut mesh =
+            export::MeshCsv::new(staging.create("mesh.csv")?, cols).context("writing mesh.csv")?;
+        let mut comps = export::ComponentsCsv::new(staging.create("components.csv")?)
+            .context("writing components.csv")?;
+        if let Some(j) = json.as_mut() {
+            j.begin_variant(1, "").context("writing result.json")?;
+        }
+        let r = runner::solve(v, &mut bar, |p| {
+            mesh.push(p).context("writing mesh.csv")?;
+            comps.push(p).context("writing components.csv")?;
+            if let Some(j) = json.as_mut() {
+                j.push(p).context("writing result.json")?;
+            }
+            Ok(())
+        })?;
+        mesh.finish().context("writing mesh.csv")?;
+        comps.finish().context("writing components.csv")?;
+        export::write_summary_json(
+            staging.create("summary.json")?,
+            &v.analysis,
+            &v.analysis.prepare(),
+            &r.summary,
+            &v.spec,
+        )
+        .context("writing summary.json")?;
+        if let Some(j) = json.as_mut() {
+            j.end_variant(&v.analysis, &r.summary, &r.warnings, &v.spec)
+                .context("writing result.json")?;
+        }
+        results.push(r);
+    } else {
+        let cols = loaded
+            .variants
+            .iter()
+            .map(|v| export::pair_columns(&v.analysis.pair))
+            .max()
+            .unwrap_or(1);
+        let mut csv = export::StudyCsv::new(staging.create("study.csv")?, cols)
+            .context("writing study.csv")?;
+        for v in &loaded.variants {
+            let value = v.value_text();
+            if let Some(j) = json.as_mut() {
+                j.begin_variant(v.number, &value)
+                    .context("writing result.json")?;
+            }
+            let r = runner::solve(v, &mut bar, |p| {
+                csv.push(v.number, &value, p).context("writing study.csv")?;
+                if let Some(j) = json.as_mut() {
+                    j.push(p).context("writing result.json")?;
+                }
+                Ok(())
+            })
+            .with_context(|| {
+                format!(
+                    "study variant {} ({} = {value})",
+                    v.number,
+                    study_key.unwrap_or("")
+                )
+            })?;
+            if let Some(j) = json.as_mut() {
+                j.end_variant(&v.analysis, &r.summary, &r.warnings, &v.spec)
+                    .context("writing result.json")?;
+            }
+            results.push(r);
+        }
+        csv.finish().context("writing study.csv")?;
+        let key = study_key.unwrap_or("");
+        export::write_study_summary(staging.create("study_summary.csv")?, key, &results)
+            .context("writing study_summary.csv")?;
+        let summaries: Vec<serde_json::Value> = loaded
+            .variants
+            .iter()
+            .zip(&results)
+            .map(|(v, r)| {
+                let mut buf = Vec::new();
+                export::write_summary_json(
+                    &mut buf,
+                    &v.analysis,
+                    &v.analysis.prepare(),
+                    &r.summary,
+                    &v.spec,
+                )
+                .ok();
+                let mut val: serde_json::Value = serde_json::from_slice(&buf).unwrap_or_default();
+                if let Some(o) = val.as_object_mut() {
+                    o.insert("variant".into(), v.number.into());
+                    o.insert("value".into(), v.value_text().into());
+                }
+                val
+            })
+            .collect();
+        let doc = serde_json::json!({
+            "study": { "key": key, "values": loaded.variants.iter().map(Variant::value_text).collect::<Vec<_>>() },
+            "variants": summaries,
+            "gearmesh_version": env!("CARGO_PKG_VERSION"),
+        });
+        serde_json::to_writer_pretty(staging.create("summary.json")?, &doc)
+            .context("writing summary.json")?;
+    }
+    bar.finish();
+    if let Some(j) = json {
+        j.finish().context("writing result.json")?;
+    }
+    for e in &args.export {
+        match e {
+            Export::Fourier(n) => {
+                let mut w = staging.create("fourier.json")?;
+                export::write_fourier(&mut w, &results, *n, study_key)
+                    .context("writing fourier.json")?;
+                w.flush().context("writing fourier.json")?;
+            }
+            Export::Table => {
+                export::write_table(staging.create("table.csv")?, &results, study_key.is_some())
+                    .context("writing table.csv")?;
+            }
+        }
+    }
+    if !args.no_plots {
+        let settings = settings_line(&loaded.variants[0], study_key);
+        let set = plots::FigureSet {
+            variants: &results,
+            study_key,
+            settings: &settings,
+        };
+        plots::render_all(&staging.path("."), &set)?;
+    }
+    let mut files: Vec<String> = std::fs::read_dir(&staging.path("."))
+        .context("listing the results")?
+        .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+        .collect();
+    files.sort();
+    staging.commit()?;
+    if !args.quiet {
+        let mut warned: Vec<&gearmesh::Warning> = Vec::new();
+        for w in results.iter().flat_map(|r| &r.warnings) {
+            if !warned.contains(&w) {
+                warned.push(w);
+                eprintln!("warning: {}", w.message);
+            }
+        }
+        let text = match (args.format, &loaded.study) {
+            (Format::Json, _) => std::fs::read_to_string(args.out.join("result.json"))
+                .context("reading result.json back")?,
+            (Format::Csv, None) => {
+                let s = &results[0].summary;
+                format!(
+                    "gearmesh: {} positions, contact ratio {:.4}, K_mesh mean {:.4e} N/m (min {:.4e}, max {:.4e}), LSTE p-p {:.4} µm\nresults in {}\n",
+                    loaded.variants[0].analysis.sweep.len(),
+                    s.contact_ratio,
+                    s.k_mesh_mean_n_per_m,
+                    s.k_mesh_min_n_per_m,
+                    s.k_mesh_max_n_per_m,
+                    s.lste_pp_um,
+                    args.out.display()
+                )
+            }
+            (Format::Csv, Some(st)) => format!(
+                "gearmesh: study of {} ({} variants)\n{}results in {}\n",
+                st.key,
+                results.len(),
+                export::study_table(&st.key, &results),
+                args.out.display()
+            ),
+        };
+        print(out, &text)?;
+    }
+    Ok(RunOutcome { results, files })
+}

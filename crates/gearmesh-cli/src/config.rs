@@ -1,0 +1,402 @@
+//! Loading an input file and its optional `[study]`: one validated [`Variant`] per study value
+//! (or the single input when there is no study), every problem of every variant reported at once.
+//!
+//! The study syntax:
+//! ```toml
+//! [study]
+//! key = "load.torque_nm"       # any dotted input key of `gearmesh::keys::KEYS`
+//! values = [20, 40, 80, 120]   # 1 to 16 values, each replacing that key in the file
+//! ```
+//! Each value is written into the parsed TOML table at `key` (creating the tables on the way,
+//! e.g. `[pinion.tip_relief]`) before the table is deserialised and validated, so a study value
+//! is checked exactly as if it had been written in the file.
+
+use std::path::Path;
+
+use anyhow::Context;
+use gearmesh::spec::InputProblem;
+use gearmesh::{Analysis, InputError, InputSpec};
+
+use crate::Failure;
+
+/// Most variants one study may have (figures stay readable, colours stay distinct).
+pub const MAX_VARIANTS: usize = 16;
+
+/// The `[study]` table: one key and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    /// Dotted input key, e.g. `load.torque_nm`.
+    pub key: String,
+    /// The values, in order.
+    pub values: Vec<toml::Value>,
+}
+
+/// One case to solve: the input with the study value applied, validated.
+#[derive(Debug, Clone)]
+pub struct Variant {
+    /// 1-based variant number (1 without a study).
+    pub number: usize,
+    /// The study value of this variant (None without a study).
+    pub value: Option<toml::Value>,
+    /// The input of this variant.
+    pub spec: InputSpec,
+    /// The validated analysis.
+    pub analysis: Analysis,
+}
+
+impl Variant {
+    /// The study value as written in TOML (`20`, `"linear"`, `true`), or "" without a study.
+    pub fn value_text(&self) -> String {
+        self.value.as_ref().map(value_text).unwrap_or_default()
+    }
+}
+
+/// A TOML value as it would be written (`20`, `0.5`, `"linear"`, `true`).
+pub fn value_text(v: &toml::Value) -> String {
+    v.to_string()
+}
+
+/// A loaded input: the text (if from a file), the study (if any) and the variants.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// The parsed input file (for a study, the file as written, before any value is applied).
+    pub base: InputSpec,
+    /// The study, if the file declares one.
+    pub study: Option<Study>,
+    /// The variants, in study order (exactly one without a study).
+    pub variants: Vec<Variant>,
+}
+
+/// Loads `config`, or the built-in default (the paper's Table 1 case) when None.
+pub fn load(config: Option<&Path>) -> Result<Loaded, Failure> {
+    match config {
+        None => {
+            let spec = InputSpec::paper_table1();
+            let analysis = Analysis::try_from(&spec)?;
+            Ok(Loaded {
+                base: spec.clone(),
+                study: None,
+                variants: vec![Variant {
+                    number: 1,
+                    value: None,
+                    spec,
+                    analysis,
+                }],
+            })
+        }
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read input file {}", path.display()))?;
+            Ok(load_text(&text)?)
+        }
+    }
+}
+
+fn problem(key: &str, value: String, message: String, text: &str) -> InputProblem {
+    let location = locate(text, key);
+    InputProblem {
+        key: key.into(),
+        value,
+        message,
+        location,
+    }
+}
+
+/// Line and column (1-based) of the line assigning the last component of `key`, best effort.
+fn locate(text: &str, key: &str) -> Option<(usize, usize)> {
+    let last = key.rsplit('.').next()?;
+    for (n, line) in text.lines().enumerate() {
+        let t = line.trim_start();
+        if let Some(rest) = t.strip_prefix(last) {
+            if rest.trim_start().starts_with('=') {
+                return Some((n + 1, line.len() - t.len() + 1));
+            }
+        }
+    }
+    None
+}
+
+/// Parses and validates the `[study]` table against the known keys.
+pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputProblem>> {
+    let mut problems = Vec::new();
+    for k in table.keys() {
+        if k != "key" && k != "values" {
+            let hint = if strsim(k, "values") <= strsim(k, "key") {
+                "values"
+            } else {
+                "key"
+            };
+            problems.push(problem(
+                &format!("study.{k}"),
+                String::new(),
+                format!("unknown key (did you mean `study.{hint}`?); a study has exactly `key` and `values`"),
+                text,
+            ));
+        }
+    }
+    let known = gearmesh::keys::known_keys();
+    let key = match table.get("key") {
+        None => {
+            problems.push(problem(
+                "study.key",
+                String::new(),
+                "is required (the dotted input key to vary, e.g. \"load.torque_nm\")".into(),
+                text,
+            ));
+            None
+        }
+        Some(toml::Value::String(k)) if known.iter().any(|kk| kk == k) => Some(k.clone()),
+        Some(toml::Value::String(k)) => {
+            let hint = gearmesh::keys::nearest_key(k)
+                .map(|n| format!(" (did you mean `{n}`?)"))
+                .unwrap_or_default();
+            problems.push(problem(
+                "study.key",
+                format!("{k:?}"),
+                format!("is not a known input key{hint}; see `gearmesh example` for every key"),
+                text,
+            ));
+            None
+        }
+        Some(v) => {
+            problems.push(problem(
+                "study.key",
+                value_text(v),
+                "must be a string naming a dotted input key, e.g. \"load.torque_nm\"".into(),
+                text,
+            ));
+            None
+        }
+    };
+    let values = match table.get("values") {
+        None => {
+            problems.push(problem(
+                "study.values",
+                String::new(),
+                "is required (a list of values for the key, e.g. [20, 40, 80])".into(),
+                text,
+            ));
+            None
+        }
+        Some(toml::Value::Array(a)) if (1..=MAX_VARIANTS).contains(&a.len()) => Some(a.clone()),
+        Some(toml::Value::Array(a)) => {
+            problems.push(problem(
+                "study.values",
+                format!("{} values", a.len()),
+                format!("must hold 1 to {MAX_VARIANTS} values"),
+                text,
+            ));
+            None
+        }
+        Some(v) => {
+            problems.push(problem(
+                "study.values",
+                value_text(v),
+                "must be a list of values, e.g. [20, 40, 80]".into(),
+                text,
+            ));
+            None
+        }
+    };
+    match (key, values) {
+        (Some(key), Some(values)) if problems.is_empty() => Ok(Study { key, values }),
+        _ => Err(problems),
+    }
+}
+
+/// Levenshtein distance, for the study-table suggestion.
+fn strsim(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, &cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// True when `key` holds an integer in the input (teeth, positions): integer study values stay
+/// integers there and become floats everywhere else (so `values = [20, 40]` works for torque).
+fn is_integer_key(key: &str) -> bool {
+    let table = toml::Table::try_from(InputSpec::paper_table1()).unwrap_or_default();
+    matches!(get_path(&table, key), Some(toml::Value::Integer(_)))
+}
+
+fn get_path<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
+    let mut parts = key.split('.');
+    let mut v = table.get(parts.next()?)?;
+    for p in parts {
+        v = v.as_table()?.get(p)?;
+    }
+    Some(v)
+}
+
+/// Writes `value` at dotted `key` in `table`, creating tables on the way.
+pub fn set_path(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), String> {
+    let parts: Vec<&str> = key.split('.').collect();
+    let (last, tables) = parts.split_last().ok_or("empty key")?;
+    let mut t = table;
+    for p in tables {
+        let entry = t
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        t = entry
+            .as_table_mut()
+            .ok_or_else(|| format!("`{p}` is not a table in the input file"))?;
+    }
+    t.insert(last.to_string(), value);
+    Ok(())
+}
+
+/// The input of one study variant: `base` with `key = value` applied.
+pub fn apply(base: &toml::Table, key: &str, value: &toml::Value) -> Result<InputSpec, String> {
+    let mut table = base.clone();
+    table.remove("study");
+    let value = match value {
+        toml::Value::Integer(i) if !is_integer_key(key) => toml::Value::Float(*i as f64),
+        v => v.clone(),
+    };
+    set_path(&mut table, key, value)?;
+    toml::Value::Table(table)
+        .try_into::<InputSpec>()
+        .map_err(|e| e.message().trim().to_string())
+}
+
+/// Parses and validates input text and its study.
+pub fn load_text(text: &str) -> Result<Loaded, InputError> {
+    let base = gearmesh::spec::parse_toml(text)?;
+    let Some(study_table) = &base.study else {
+        let analysis = Analysis::try_from(&base)?;
+        return Ok(Loaded {
+            base: base.clone(),
+            study: None,
+            variants: vec![Variant {
+                number: 1,
+                value: None,
+                spec: base,
+                analysis,
+            }],
+        });
+    };
+    let study = parse_study(study_table, text).map_err(|problems| InputError { problems })?;
+    // parse_toml succeeded, so the text is a valid TOML table.
+    let table: toml::Table = toml::from_str(text).map_err(|_| InputError {
+        problems: Vec::new(),
+    })?;
+    let mut per_variant: Vec<Vec<InputProblem>> = Vec::new();
+    let mut variants = Vec::new();
+    for (i, value) in study.values.iter().enumerate() {
+        let result = apply(&table, &study.key, value)
+            .map_err(|message| {
+                vec![problem(
+                    &format!("study.values[{i}]"),
+                    value_text(value),
+                    format!("cannot be used for `{}`: {message}", study.key),
+                    text,
+                )]
+            })
+            .and_then(|spec| match Analysis::try_from(&spec) {
+                Ok(analysis) => Ok((spec, analysis)),
+                Err(e) => Err(e.problems),
+            });
+        match result {
+            Ok((spec, analysis)) => {
+                per_variant.push(Vec::new());
+                variants.push(Variant {
+                    number: i + 1,
+                    value: Some(value.clone()),
+                    spec,
+                    analysis,
+                });
+            }
+            Err(p) => per_variant.push(p),
+        }
+    }
+    if per_variant.iter().all(Vec::is_empty) {
+        return Ok(Loaded {
+            base,
+            study: Some(study),
+            variants,
+        });
+    }
+    // A problem every variant has is a problem of the file: report it once; the others name
+    // the variant.
+    let common: Vec<InputProblem> = per_variant[0]
+        .iter()
+        .filter(|p| per_variant.iter().all(|v| v.contains(p)))
+        .cloned()
+        .collect();
+    let mut problems = common.clone();
+    for (i, ps) in per_variant.iter().enumerate() {
+        for p in ps.iter().filter(|p| !common.contains(p)) {
+            let mut p = p.clone();
+            p.message = format!(
+                "{} (study variant {}: {} = {})",
+                p.message,
+                i + 1,
+                study.key,
+                value_text(&study.values[i])
+            );
+            problems.push(p);
+        }
+    }
+    Err(InputError { problems })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BASE: &str = "[pair]\nmodule_mm = 1.0\nface_width_mm = 20.0\n[pinion]\nteeth = 40\nbore_radius_mm = 6.0\n[gear]\nteeth = 40\nbore_radius_mm = 6.0\n";
+
+    #[test]
+    fn study_values_become_variants() {
+        let text = format!("{BASE}[study]\nkey = \"load.torque_nm\"\nvalues = [20, 40.5]\n");
+        let l = load_text(&text).unwrap();
+        assert_eq!(l.variants.len(), 2);
+        assert_eq!(l.variants[0].analysis.torque, 20.0);
+        assert_eq!(l.variants[1].analysis.torque, 40.5);
+    }
+
+    #[test]
+    fn study_creates_missing_tables() {
+        let text = format!(
+            "{BASE}[pinion.tip_relief]\nlength_mm = 0.5\n[study]\nkey = \"gear.tip_relief.amplitude_um\"\nvalues = [5]\n"
+        );
+        let l = load_text(&text).unwrap();
+        let r = l.variants[0].analysis.deviations.gear_relief.unwrap();
+        assert!((r.amplitude - 5e-6).abs() < 1e-18);
+    }
+
+    #[test]
+    fn unknown_study_key_is_suggested() {
+        let text = format!("{BASE}[study]\nkey = \"load.torque\"\nvalues = [20]\n");
+        let e = load_text(&text).unwrap_err().to_string();
+        assert!(e.contains("did you mean `load.torque_nm`?"), "{e}");
+        assert!(e.contains("line 11"), "{e}");
+    }
+
+    #[test]
+    fn bad_variant_is_named() {
+        let text = format!("{BASE}[study]\nkey = \"load.torque_nm\"\nvalues = [20, -5]\n");
+        let e = load_text(&text).unwrap_err();
+        assert_eq!(e.problems.len(), 1, "{e}");
+        assert!(
+            e.to_string()
+                .contains("study variant 2: load.torque_nm = -5"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn wrong_type_is_reported() {
+        let text = format!("{BASE}[study]\nkey = \"model.coupling\"\nvalues = [true, \"yes\"]\n");
+        let e = load_text(&text).unwrap_err().to_string();
+        assert!(e.contains("study.values[1] = \"yes\""), "{e}");
+    }
+}

@@ -1,0 +1,839 @@
+//! The figure set of a run, as PNG and SVG (plotters, pure Rust, the DejaVu Sans font compiled
+//! in): (a) mesh stiffness, (b) NSTE and LSTE, (c) load share of a tooth pair, over the pinion
+//! angle with the zones of two or more loaded pairs shaded, and (d) the order spectrum of K_mesh
+//! and LSTE. A study overlays its variants in one figure set.
+
+use std::path::Path;
+use std::sync::Once;
+
+use anyhow::{anyhow, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::runner::VariantResult;
+
+/// DejaVu Sans (Bitstream Vera licence, `assets/fonts/DejaVu-LICENSE.txt`).
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+const FAMILY: &str = "sans-serif";
+
+/// Pixel size of the PNG and the SVG.
+pub const SIZE: (u32, u32) = (1500, 950);
+
+/// The figure files written (without extension), in order (a)–(d).
+pub const FIGURES: [&str; 4] = [
+    "fig_a_mesh_stiffness",
+    "fig_b_transmission_error",
+    "fig_c_load_share",
+    "fig_d_order_spectrum",
+];
+
+/// Harmonics of the mesh order shown in the spectrum.
+pub const SPECTRUM_HARMONICS: usize = 6;
+
+/// What the figures show.
+#[derive(Debug, Clone, Copy)]
+pub struct FigureSet<'a> {
+    /// The variants (one without a study).
+    pub variants: &'a [VariantResult],
+    /// The studied key, if any (legend entries read `key = value`).
+    pub study_key: Option<&'a str>,
+    /// The settings line printed under each title.
+    pub settings: &'a str,
+}
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The font is compiled in and known to parse; a failure would only lose the text.
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
+    });
+}
+
+/// Okabe–Ito colour-blind-safe palette, then further distinct colours for long studies.
+const PALETTE: [RGBColor; 16] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+    RGBColor(160, 30, 40),
+    RGBColor(100, 100, 100),
+    RGBColor(120, 80, 170),
+    RGBColor(60, 120, 40),
+    RGBColor(170, 120, 60),
+    RGBColor(20, 60, 120),
+    RGBColor(220, 60, 120),
+    RGBColor(90, 170, 170),
+    RGBColor(150, 150, 40),
+];
+
+fn colour(i: usize, n: usize) -> RGBColor {
+    if n == 1 {
+        RGBColor(0, 0, 0)
+    } else {
+        PALETTE[i % PALETTE.len()]
+    }
+}
+
+const ZONE2: RGBColor = RGBColor(228, 228, 228);
+const ZONE3: RGBColor = RGBColor(200, 200, 200);
+const GRID: RGBColor = RGBColor(238, 238, 238);
+
+thread_local! {
+    /// Pixels per figure pixel of the backend being drawn: the PNG is drawn at 2× and averaged
+    /// down (anti-aliasing, which the bitmap backend lacks); the SVG at 1×.
+    static SCALE: std::cell::Cell<u32> = const { std::cell::Cell::new(1) };
+}
+
+/// Supersampling factor of the PNG.
+const SUPERSAMPLE: u32 = 2;
+
+fn pu(v: u32) -> u32 {
+    v * SCALE.with(|k| k.get())
+}
+
+fn px(v: i32) -> i32 {
+    v * SCALE.with(|k| k.get()) as i32
+}
+
+fn pf(v: f64) -> f64 {
+    v * f64::from(SCALE.with(|k| k.get()))
+}
+
+/// Averages `k`×`k` blocks of an RGB buffer of `w`×`h` pixels (w, h multiples of k).
+fn downsample(buf: &[u8], w: u32, h: u32, k: u32) -> Vec<u8> {
+    let (ow, oh) = (w / k, h / k);
+    let mut out = vec![0u8; (ow * oh * 3) as usize];
+    for oy in 0..oh {
+        for ox in 0..ow {
+            for c in 0..3 {
+                let mut sum = 0u32;
+                for dy in 0..k {
+                    for dx in 0..k {
+                        let i = (((oy * k + dy) * w + ox * k + dx) * 3 + c) as usize;
+                        sum += u32::from(buf[i]);
+                    }
+                }
+                out[((oy * ow + ox) * 3 + c) as usize] = ((sum + k * k / 2) / (k * k)) as u8;
+            }
+        }
+    }
+    out
+}
+
+fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow!("drawing a figure: {e}")
+}
+
+/// Renders the four figures into `dir` as `<name>.png` and `<name>.svg`; returns the file names.
+pub fn render_all(dir: &Path, set: &FigureSet) -> Result<Vec<String>> {
+    register_font();
+    let mut files = Vec::new();
+    for (i, name) in FIGURES.iter().enumerate() {
+        let png = dir.join(format!("{name}.png"));
+        let (w, h) = (SIZE.0 * SUPERSAMPLE, SIZE.1 * SUPERSAMPLE);
+        let mut buf = vec![255u8; (w * h * 3) as usize];
+        SCALE.with(|k| k.set(SUPERSAMPLE));
+        let drawn = (|| {
+            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            draw(i, &root, set)?;
+            root.present().map_err(err)
+        })();
+        SCALE.with(|k| k.set(1));
+        drawn?;
+        let small = downsample(&buf, w, h, SUPERSAMPLE);
+        image::save_buffer(&png, &small, SIZE.0, SIZE.1, image::ColorType::Rgb8)
+            .map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
+        let svg = dir.join(format!("{name}.svg"));
+        {
+            let root = SVGBackend::new(&svg, SIZE).into_drawing_area();
+            draw(i, &root, set)?;
+            root.present().map_err(err)?;
+        }
+        files.push(format!("{name}.png"));
+        files.push(format!("{name}.svg"));
+    }
+    Ok(files)
+}
+
+fn draw<DB: DrawingBackend>(
+    which: usize,
+    root: &DrawingArea<DB, Shift>,
+    set: &FigureSet,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    match which {
+        0 => fig_mesh_stiffness(root, set),
+        1 => fig_transmission_error(root, set),
+        2 => fig_load_share(root, set),
+        _ => fig_spectrum(root, set),
+    }
+}
+
+/// White page, the title and the settings line; returns the area below them.
+fn page<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    set: &FigureSet,
+) -> Result<DrawingArea<DB, Shift>> {
+    root.fill(&WHITE).map_err(err)?;
+    let (top, body) = root.split_vertically(pu(110));
+    let w = root.dim_in_pixel().0 as i32;
+    let title = match set.study_key {
+        Some(k) => format!("{title}: study of {k}"),
+        None => title.to_string(),
+    };
+    let centred = |size: f64| {
+        TextStyle::from((FAMILY, pf(size)).into_font())
+            .color(&BLACK)
+            .pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Top,
+            ))
+    };
+    top.draw(&Text::new(title, (w / 2, px(18)), centred(38.0)))
+        .map_err(err)?;
+    top.draw(&Text::new(
+        set.settings.to_string(),
+        (w / 2, px(68)),
+        centred(25.0).color(&RGBColor(60, 60, 60)),
+    ))
+    .map_err(err)?;
+    Ok(body.margin(0, pu(20), pu(20), pu(50)))
+}
+
+fn superscript(n: i32) -> String {
+    n.to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            '0' => '⁰',
+            '1' => '¹',
+            '2' => '²',
+            '3' => '³',
+            '4' => '⁴',
+            '5' => '⁵',
+            '6' => '⁶',
+            '7' => '⁷',
+            '8' => '⁸',
+            _ => '⁹',
+        })
+        .collect()
+}
+
+/// A power of ten for an axis whose largest magnitude is `max` (e.g. 3.5e8 → 8).
+fn exponent(max: f64) -> i32 {
+    if max > 0.0 && max.is_finite() {
+        max.log10().floor() as i32
+    } else {
+        0
+    }
+}
+
+/// [lo, hi] padded by `pad` of the span (or a unit span around a constant).
+fn padded(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (0.0, 1.0);
+    }
+    let span = hi - lo;
+    if span <= 1e-12 * hi.abs().max(lo.abs()).max(1e-300) {
+        let d = if hi.abs() > 0.0 { 0.05 * hi.abs() } else { 1.0 };
+        return (lo - d, hi + d);
+    }
+    (lo - pad * span, hi + pad * span)
+}
+
+fn min_max<'a>(it: impl Iterator<Item = &'a f64>) -> (f64, f64) {
+    it.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+        (a.min(v), b.max(v))
+    })
+}
+
+/// Runs of positions with two (and three or more) loaded pairs, as angle intervals.
+fn zones(angle: &[f64], loaded: &[u8], min_pairs: u8, end: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut start: Option<f64> = None;
+    for (j, (&a, &l)) in angle.iter().zip(loaded).enumerate() {
+        let next = angle.get(j + 1).copied().unwrap_or(end);
+        let mid_prev = if j == 0 { a } else { 0.5 * (angle[j - 1] + a) };
+        match (l >= min_pairs, start) {
+            (true, None) => start = Some(mid_prev),
+            (false, Some(s)) => {
+                out.push((s, mid_prev));
+                start = None;
+            }
+            _ => {}
+        }
+        if j + 1 == angle.len() {
+            if let Some(s) = start {
+                out.push((s, next.min(end)));
+            }
+        }
+    }
+    out
+}
+
+fn line_style(c: RGBColor, width: u32) -> ShapeStyle {
+    ShapeStyle {
+        color: c.to_rgba(),
+        filled: false,
+        stroke_width: pu(width),
+    }
+}
+
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// Axes with the journal style: boxed, light grid, labelled with units.
+fn axes<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    x: (f64, f64),
+    y: (f64, f64),
+    x_desc: &str,
+    y_desc: &str,
+    y_decimals: usize,
+) -> Result<Chart<'a, DB>> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(pu(10))
+        .x_label_area_size(pu(85))
+        .y_label_area_size(pu(120))
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .axis_desc_style((FAMILY, pf(30.0)))
+        .label_style((FAMILY, pf(25.0)))
+        .bold_line_style(GRID)
+        .light_line_style(TRANSPARENT)
+        .axis_style(BLACK.stroke_width(pu(2)))
+        .x_labels(10)
+        .y_labels(8)
+        .y_label_formatter(&|v| format!("{v:.y_decimals$}"))
+        .x_label_formatter(&|v| trim(*v))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
+/// Shortest decimal label for an axis value.
+fn trim(v: f64) -> String {
+    let s = format!("{v:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+fn frame<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    x: (f64, f64),
+    y: (f64, f64),
+) -> Result<()> {
+    chart
+        .draw_series(std::iter::once(Rectangle::new(
+            [(x.0, y.0), (x.1, y.1)],
+            BLACK.stroke_width(pu(2)),
+        )))
+        .map_err(err)?;
+    Ok(())
+}
+
+/// Shades the zones of `angle`/`loaded` and adds their legend entries.
+fn shade<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    angle: &[f64],
+    loaded: &[u8],
+    x: (f64, f64),
+    y: (f64, f64),
+    label_suffix: &str,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    for (min_pairs, col, label) in [(2u8, ZONE2, "2 pairs loaded"), (3, ZONE3, "3 pairs loaded")] {
+        let z = zones(angle, loaded, min_pairs, x.1);
+        if z.is_empty() {
+            continue;
+        }
+        chart
+            .draw_series(
+                z.into_iter().map(|(a, b)| {
+                    Rectangle::new([(a.max(x.0), y.0), (b.min(x.1), y.1)], col.filled())
+                }),
+            )
+            .map_err(err)?
+            .label(format!("{label}{label_suffix}"))
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - px(9)), (x + px(36), y + px(9))], col.filled())
+            });
+    }
+    Ok(())
+}
+
+fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    pos: SeriesLabelPosition,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(pos)
+        .margin(pu(18))
+        .legend_area_size(pu(46))
+        .background_style(WHITE.mix(0.92))
+        .border_style(BLACK.stroke_width(pu(1)))
+        .label_font((FAMILY, pf(24.0)))
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+fn variant_label(set: &FigureSet, v: &VariantResult) -> String {
+    match set.study_key {
+        Some(k) => format!("{} = {}", short_key(k), v.value),
+        None => String::new(),
+    }
+}
+
+/// The last component of a dotted key, with its gear when it has one (`pinion.tip_relief…`).
+fn short_key(k: &str) -> String {
+    let parts: Vec<&str> = k.split('.').collect();
+    match parts.as_slice() {
+        [g @ ("pinion" | "gear"), .., last] => format!("{g} {last}"),
+        [.., last] => (*last).to_string(),
+        [] => String::new(),
+    }
+}
+
+fn zone_note(set: &FigureSet) -> &'static str {
+    if set.variants.len() > 1 {
+        " (variant 1)"
+    } else {
+        ""
+    }
+}
+
+fn fig_mesh_stiffness<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    set: &FigureSet,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let body = page(root, "(a) Time-varying mesh stiffness", set)?;
+    let vs = set.variants;
+    let (lo, hi) = min_max(vs.iter().flat_map(|v| v.trace.k_mesh.iter()));
+    let e = exponent(hi);
+    let scale = 10f64.powi(e);
+    let y = padded(lo / scale, hi / scale, 0.12);
+    let y = (y.0, y.1 + 0.08 * (y.1 - y.0) * vs.len().min(8) as f64 / 2.0);
+    let x = x_range(vs);
+    let mut chart = axes(
+        &body,
+        x,
+        y,
+        "Pinion angle θ (°)",
+        &format!("Mesh stiffness K_mesh (10{} N/m)", superscript(e)),
+        2,
+    )?;
+    shade(
+        &mut chart,
+        &vs[0].trace.angle_deg,
+        &vs[0].trace.loaded,
+        x,
+        y,
+        zone_note(set),
+    )?;
+    for (i, v) in vs.iter().enumerate() {
+        let c = colour(i, vs.len());
+        let pts = v
+            .trace
+            .angle_deg
+            .iter()
+            .zip(&v.trace.k_mesh)
+            .map(|(&a, &k)| (a, k / scale));
+        let s = chart
+            .draw_series(LineSeries::new(pts, line_style(c, 3)))
+            .map_err(err)?;
+        let label = if vs.len() == 1 {
+            "K_mesh".to_string()
+        } else {
+            variant_label(set, v)
+        };
+        s.label(label).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + px(36), y)], line_style(c, 3))
+        });
+    }
+    frame(&mut chart, x, y)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    Ok(())
+}
+
+fn x_range(vs: &[VariantResult]) -> (f64, f64) {
+    let end = vs
+        .iter()
+        .map(|v| {
+            let t = &v.trace;
+            // The sweep ends one step before the next cycle starts: show whole cycles.
+            let ppc = v.positions_per_cycle as f64;
+            let cycles =
+                ((t.angle_deg.last().copied().unwrap_or(0.0) / v.cycle_angle.to_degrees()) * ppc
+                    / (ppc - 1.0).max(1.0))
+                .ceil()
+                .max(1.0);
+            cycles * v.cycle_angle.to_degrees()
+        })
+        .fold(0.0, f64::max);
+    (0.0, end)
+}
+
+fn fig_transmission_error<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    set: &FigureSet,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let body = page(root, "(b) Static transmission error", set)?;
+    let vs = set.variants;
+    let (lo, hi) = min_max(
+        vs.iter()
+            .flat_map(|v| v.trace.lste_um.iter().chain(v.trace.nste_um.iter())),
+    );
+    let (lo, hi) = (lo.min(0.0), hi);
+    let y = padded(lo, hi, 0.1);
+    let y = (
+        y.0,
+        y.1 + 0.1 * (y.1 - y.0) * (vs.len().min(8) as f64 / 2.0 + 1.0),
+    );
+    let x = x_range(vs);
+    let decimals = if y.1 - y.0 < 1.0 {
+        3
+    } else if y.1 - y.0 < 10.0 {
+        2
+    } else {
+        1
+    };
+    let mut chart = axes(
+        &body,
+        x,
+        y,
+        "Pinion angle θ (°)",
+        "Transmission error along the LOA (µm)",
+        decimals,
+    )?;
+    shade(
+        &mut chart,
+        &vs[0].trace.angle_deg,
+        &vs[0].trace.loaded,
+        x,
+        y,
+        zone_note(set),
+    )?;
+    for (i, v) in vs.iter().enumerate() {
+        let c = colour(i, vs.len());
+        let t = &v.trace;
+        let l = chart
+            .draw_series(LineSeries::new(
+                t.angle_deg.iter().zip(&t.lste_um).map(|(&a, &e)| (a, e)),
+                line_style(c, 3),
+            ))
+            .map_err(err)?;
+        let prefix = if vs.len() == 1 {
+            String::new()
+        } else {
+            format!("{}: ", variant_label(set, v))
+        };
+        l.label(format!("{prefix}LSTE")).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + px(36), y)], line_style(c, 3))
+        });
+        let n = chart
+            .draw_series(DashedLineSeries::new(
+                t.angle_deg.iter().zip(&t.nste_um).map(|(&a, &e)| (a, e)),
+                pu(10),
+                pu(7),
+                line_style(c, 2),
+            ))
+            .map_err(err)?;
+        // One NSTE legend entry is enough when the study does not change it.
+        let nste_differs = vs.len() > 1
+            && vs
+                .iter()
+                .any(|w| (w.summary.nste_pp_um - vs[0].summary.nste_pp_um).abs() > 1e-9);
+        if i == 0 || nste_differs {
+            n.label(format!(
+                "{}NSTE",
+                if nste_differs { prefix } else { String::new() }
+            ))
+            .legend(move |(x, y)| {
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (px(14), 0)], line_style(c, 2))
+                    + PathElement::new(vec![(px(22), 0), (px(36), 0)], line_style(c, 2))
+            });
+        }
+    }
+    frame(&mut chart, x, y)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    Ok(())
+}
+
+/// The load share of one tooth pair over its whole engagement, from its entry at A (θ = 0) to
+/// its exit at E (θ = ε·2π/z_p): in mesh cycle j it is pair j+1 of the zone (MODEL.md
+/// conventions), so it is assembled from the first cycle, which repeats.
+pub fn engagement(v: &VariantResult) -> (Vec<f64>, Vec<f64>, Vec<u8>) {
+    let c = &v.cycle;
+    let cycle_deg = v.cycle_angle.to_degrees();
+    let exit = v.contact_ratio * cycle_deg;
+    let (mut xs, mut ys, mut loaded) = (Vec::new(), Vec::new(), Vec::new());
+    for j in 0..gearmesh::solver::MAX_PAIRS {
+        for (i, &a) in c.angle_deg.iter().enumerate() {
+            let th = j as f64 * cycle_deg + a;
+            if th > exit + 1e-9 * cycle_deg {
+                break;
+            }
+            xs.push(th);
+            ys.push(c.load_share[i][j]);
+            loaded.push(c.loaded[i]);
+        }
+    }
+    (xs, ys, loaded)
+}
+
+fn fig_load_share<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, set: &FigureSet) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let body = page(
+        root,
+        "(c) Load share of a tooth pair over its engagement",
+        set,
+    )?;
+    let vs = set.variants;
+    let exit = vs
+        .iter()
+        .map(|v| v.contact_ratio * v.cycle_angle.to_degrees())
+        .fold(0.0, f64::max);
+    let x = (0.0, exit);
+    let y = (0.0, 1.12 + 0.05 * vs.len().min(8) as f64);
+    let mut chart = axes(
+        &body,
+        x,
+        y,
+        "Pinion angle from the pair's entry into contact (°)",
+        "Load share of the pair F_k / F (–)",
+        1,
+    )?;
+    let (a0, _, l0) = engagement(&vs[0]);
+    shade(&mut chart, &a0, &l0, x, (0.0, y.1), zone_note(set))?;
+    for (i, v) in vs.iter().enumerate() {
+        let c = colour(i, vs.len());
+        let (a, s, _) = engagement(v);
+        let label = if vs.len() == 1 {
+            "load share".to_string()
+        } else {
+            variant_label(set, v)
+        };
+        chart
+            .draw_series(LineSeries::new(a.into_iter().zip(s), line_style(c, 3)))
+            .map_err(err)?
+            .label(label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + px(36), y)], line_style(c, 3))
+            });
+    }
+    frame(&mut chart, x, y)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    Ok(())
+}
+
+fn fig_spectrum<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, set: &FigureSet) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let body = page(root, "(d) Order spectra of K_mesh and LSTE", set)?;
+    let vs = set.variants;
+    let (upper, lower) = body.split_vertically(body.dim_in_pixel().1 / 2);
+    let zp = vs[0].teeth.0;
+    let spectra: Vec<_> = vs
+        .iter()
+        .map(|v| {
+            let (_, k, _, l) = v.uniform_cycle();
+            (
+                gearmesh::mesh_cycle::order_spectrum(&k, v.teeth.0, SPECTRUM_HARMONICS),
+                gearmesh::mesh_cycle::order_spectrum(&l, v.teeth.0, SPECTRUM_HARMONICS),
+            )
+        })
+        .collect();
+    let max_order = vs
+        .iter()
+        .map(|v| v.teeth.0 as usize * SPECTRUM_HARMONICS)
+        .max()
+        .unwrap_or(1) as f64;
+    let x = (0.0, max_order + 0.5 * zp as f64);
+    let n = vs.len();
+    let offset = |i: usize| -> f64 {
+        if n == 1 {
+            0.0
+        } else {
+            (i as f64 / (n - 1) as f64 - 0.5) * 0.5 * zp as f64
+        }
+    };
+    for (panel, area) in [(0usize, &upper), (1, &lower)] {
+        let amps: Vec<f64> = spectra
+            .iter()
+            .flat_map(|(k, l)| if panel == 0 { k } else { l }.iter().map(|o| o.amplitude))
+            .collect();
+        let hi = amps.iter().copied().fold(0.0, f64::max);
+        let (scale, e) = if panel == 0 {
+            let e = exponent(hi);
+            (10f64.powi(e), e)
+        } else {
+            (1.0, 0)
+        };
+        let y = (
+            0.0,
+            (hi / scale).max(1e-12) * (1.18 + 0.06 * n.min(8) as f64),
+        );
+        let y_desc = if panel == 0 {
+            format!("K_mesh amplitude (10{} N/m)", superscript(e))
+        } else {
+            "LSTE amplitude (µm)".to_string()
+        };
+        let x_desc = if panel == 0 {
+            ""
+        } else {
+            "Order per pinion revolution (harmonics of the mesh order z_p)"
+        };
+        let decimals = if y.1 < 0.1 {
+            3
+        } else if y.1 < 1.0 {
+            2
+        } else {
+            1
+        };
+        let mut chart = ChartBuilder::on(area)
+            .margin(pu(10))
+            .x_label_area_size(pu(if panel == 0 { 45 } else { 85 }))
+            .y_label_area_size(pu(120))
+            .build_cartesian_2d(x.0..x.1, y.0..y.1)
+            .map_err(err)?;
+        let ticks: Vec<f64> = (1..=SPECTRUM_HARMONICS)
+            .map(|h| (h as u32 * zp) as f64)
+            .collect();
+        chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .axis_desc_style((FAMILY, pf(28.0)))
+            .label_style((FAMILY, pf(24.0)))
+            .bold_line_style(GRID)
+            .light_line_style(TRANSPARENT)
+            .axis_style(BLACK.stroke_width(pu(2)))
+            .disable_x_mesh()
+            .x_labels(0)
+            .y_labels(5)
+            .y_label_formatter(&|v| format!("{v:.decimals$}"))
+            .draw()
+            .map_err(err)?;
+        // Tick labels at the mesh harmonics h·z_p.
+        chart
+            .draw_series(ticks.iter().map(|&t| {
+                EmptyElement::at((t, y.0))
+                    + PathElement::new(vec![(0, 0), (0, -px(10))], BLACK.stroke_width(pu(2)))
+                    + Text::new(
+                        format!("{}", t as u64),
+                        (px(-8 - 7 * (t as u64).to_string().len() as i32), px(8)),
+                        (FAMILY, pf(24.0)).into_font(),
+                    )
+            }))
+            .map_err(err)?;
+        for (i, (k, l)) in spectra.iter().enumerate() {
+            let c = colour(i, n);
+            let c = if n == 1 && panel == 1 {
+                RGBColor(0, 114, 178)
+            } else {
+                c
+            };
+            let orders = if panel == 0 { k } else { l };
+            let dx = offset(i);
+            chart
+                .draw_series(orders.iter().map(|o| {
+                    let xo = f64::from(o.order) + dx;
+                    PathElement::new(vec![(xo, 0.0), (xo, o.amplitude / scale)], line_style(c, 4))
+                }))
+                .map_err(err)?;
+            let s = chart
+                .draw_series(orders.iter().map(|o| {
+                    Circle::new(
+                        (f64::from(o.order) + dx, o.amplitude / scale),
+                        pu(7),
+                        c.filled(),
+                    )
+                }))
+                .map_err(err)?;
+            if n > 1 && panel == 0 {
+                s.label(variant_label(set, &vs[i]))
+                    .legend(move |(x, y)| Circle::new((x + px(18), y), pu(7), c.filled()));
+            } else if n == 1 {
+                s.label(if panel == 0 {
+                    "K_mesh, first cycle"
+                } else {
+                    "LSTE, first cycle"
+                })
+                .legend(move |(x, y)| Circle::new((x + px(18), y), pu(7), c.filled()));
+            }
+        }
+        frame(&mut chart, x, y)?;
+        if n == 1 || panel == 0 {
+            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zones_are_the_runs_of_loaded_pairs() {
+        let a = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let l = [2, 2, 1, 1, 2, 2];
+        let z = zones(&a, &l, 2, 6.0);
+        assert_eq!(z, vec![(0.0, 1.5), (3.5, 6.0)]);
+        assert!(zones(&a, &[1; 6], 2, 6.0).is_empty());
+    }
+
+    #[test]
+    fn downsample_averages_blocks() {
+        // 2×2 RGB image → 1 pixel: the mean of each channel (rounded).
+        let buf = [0, 10, 255, 2, 10, 255, 4, 10, 0, 6, 11, 0];
+        assert_eq!(downsample(&buf, 2, 2, 2), vec![3, 10, 128]);
+    }
+
+    #[test]
+    fn axis_helpers() {
+        assert_eq!(exponent(3.5e8), 8);
+        assert_eq!(superscript(-12), "⁻¹²");
+        assert_eq!(trim(2.5), "2.5");
+        assert_eq!(trim(-0.0001), "0");
+        assert_eq!(
+            short_key("pinion.tip_relief.amplitude_um"),
+            "pinion amplitude_um"
+        );
+        assert_eq!(short_key("load.torque_nm"), "torque_nm");
+    }
+}

@@ -1,0 +1,198 @@
+//! Reference text generated from the definitions the program uses (the input keys of
+//! [`gearmesh::keys::KEYS`], the output columns of [`crate::export`]), so the README and
+//! `gearmesh reference` cannot drift from the code (a test compares them).
+
+use gearmesh::keys::KEYS;
+
+/// The input-key reference as a Markdown table.
+pub fn keys_markdown() -> String {
+    let mut out = String::from("| key | default | meaning (unit) |\n| --- | --- | --- |\n");
+    for k in KEYS {
+        let path = k.path.replace("{gear}", "pinion/gear");
+        out.push_str(&format!(
+            "| `{path}` | {} | {} |\n",
+            code_if_toml(k.default),
+            k.doc.replace('|', "\\|")
+        ));
+    }
+    out.push_str("| `study.key` | none | the dotted key a parameter study varies, e.g. `\"load.torque_nm\"` |\n");
+    out.push_str(&format!(
+        "| `study.values` | none | the values of the study, 1 to {} of them, each replacing `study.key` |\n",
+        crate::config::MAX_VARIANTS
+    ));
+    out
+}
+
+fn code_if_toml(default: &str) -> String {
+    let is_literal = default.parse::<f64>().is_ok()
+        || default.starts_with('"')
+        || default.starts_with('[')
+        || default == "true"
+        || default == "false";
+    if is_literal {
+        format!("`{default}`")
+    } else {
+        default.to_string()
+    }
+}
+
+/// Meaning and unit of every column of `mesh.csv`.
+pub const MESH_COLUMN_DOCS: &[(&str, &str)] = &[
+    (
+        "angle_deg",
+        "pinion angle θ (degrees), 0 where a pair enters contact at A",
+    ),
+    (
+        "k_mesh_n_per_m",
+        "mesh stiffness K_mesh = F/(LSTE − NSTE) (N/m)",
+    ),
+    (
+        "nste_um",
+        "no-load static transmission error (µm along the line of action)",
+    ),
+    (
+        "lste_um",
+        "loaded static transmission error (µm along the line of action)",
+    ),
+    ("loaded_pairs", "number of tooth pairs carrying load"),
+    (
+        "s{k}_mm",
+        "position of pair k on the line of action, from N1 (mm); blank outside the zone",
+    ),
+    ("f{k}_n", "force on pair k (N)"),
+    ("lsr{k}", "load share of pair k, F_k/F (–)"),
+];
+
+/// Meaning and unit of every column of `components.csv`.
+pub const COMPONENT_COLUMN_DOCS: &[(&str, &str)] = &[
+    ("angle_deg", "pinion angle θ (degrees)"),
+    ("pair", "pair number k (1 = the pair that entered last)"),
+    ("s_mm", "position on the line of action from N1 (mm)"),
+    ("loaded", "1 if the pair carries load, else 0"),
+    ("force_n", "force on the pair (N)"),
+    (
+        "bending_pinion_m_per_n",
+        "bending compliance of the pinion tooth (m/N)",
+    ),
+    (
+        "shear_pinion_m_per_n",
+        "shear compliance of the pinion tooth (m/N)",
+    ),
+    (
+        "axial_pinion_m_per_n",
+        "axial compression compliance of the pinion tooth (m/N)",
+    ),
+    (
+        "fillet_pinion_m_per_n",
+        "fillet-foundation compliance of the pinion tooth (m/N)",
+    ),
+    (
+        "bending_gear_m_per_n",
+        "bending compliance of the gear tooth (m/N)",
+    ),
+    (
+        "shear_gear_m_per_n",
+        "shear compliance of the gear tooth (m/N)",
+    ),
+    (
+        "axial_gear_m_per_n",
+        "axial compression compliance of the gear tooth (m/N)",
+    ),
+    (
+        "fillet_gear_m_per_n",
+        "fillet-foundation compliance of the gear tooth (m/N)",
+    ),
+    (
+        "coupling_pinion_prev_m_per_n",
+        "pinion-body coupling with pair k−1 (m/N); blank if none",
+    ),
+    (
+        "coupling_pinion_next_m_per_n",
+        "pinion-body coupling with pair k+1 (m/N)",
+    ),
+    (
+        "coupling_gear_prev_m_per_n",
+        "gear-body coupling with pair k−1 (m/N)",
+    ),
+    (
+        "coupling_gear_next_m_per_n",
+        "gear-body coupling with pair k+1 (m/N)",
+    ),
+    (
+        "contact_m_per_n",
+        "Hertzian contact compliance (m/N); blank for nonlinear contact",
+    ),
+    ("contact_deflection_um", "Hertzian contact deflection (µm)"),
+    (
+        "deviation_pinion_um",
+        "pinion deviation at the contact point (µm, + = material removed)",
+    ),
+    (
+        "deviation_gear_um",
+        "gear deviation at the contact point (µm)",
+    ),
+    ("profile_error_um", "Eq. 23 profile error of the pair (µm)"),
+    ("deviation_total_um", "total deviation e of the pair (µm)"),
+    (
+        "gap_um",
+        "remaining gap of an unloaded pair to the LSTE (µm); 0 when loaded",
+    ),
+];
+
+/// Meaning and unit of the columns of `study.csv`, `study_summary.csv` and `table.csv`.
+pub const OTHER_COLUMN_DOCS: &[(&str, &str, &str)] = &[
+    ("study.csv", "variant, value", "variant number (1-based) and its study value as written in TOML"),
+    ("study.csv", "index", "position index i of the sweep"),
+    ("study.csv", "angle_deg … loaded_pairs", "as in mesh.csv"),
+    ("study.csv", "lsr{k}", "load share of pair k (–); blank outside the zone"),
+    ("study_summary.csv", "variant, key, value", "variant number, studied key, value"),
+    ("study_summary.csv", "k_mesh_mean_n_per_m, k_mesh_min_n_per_m, k_mesh_max_n_per_m", "mean, minimum, maximum of K_mesh (N/m)"),
+    ("study_summary.csv", "lste_mean_um, lste_pp_um, nste_pp_um", "mean LSTE, peak-to-peak LSTE and NSTE (µm)"),
+    ("study_summary.csv", "contact_ratio, multi_contact_fraction", "transverse contact ratio; fraction of positions with ≥ 2 loaded pairs"),
+    ("table.csv", "theta_rad, angle_deg", "pinion angle on the uniform grid θ_j = j·(2π/z_p)/M, j = 0 … M (the last row repeats the first)"),
+    ("table.csv", "k_mesh_n_per_m, nste_um, lste_um", "K_mesh (N/m), NSTE and LSTE (µm) at θ_j"),
+];
+
+/// The output-column reference as Markdown.
+pub fn columns_markdown() -> String {
+    let mut out = String::from("`mesh.csv` (one row per position; `{k}` = 1 … the most pairs in the zone):\n\n| column | meaning (unit) |\n| --- | --- |\n");
+    for (c, d) in MESH_COLUMN_DOCS {
+        out.push_str(&format!("| `{c}` | {d} |\n"));
+    }
+    out.push_str("\n`components.csv` (one row per position and pair in the zone):\n\n| column | meaning (unit) |\n| --- | --- |\n");
+    for (c, d) in COMPONENT_COLUMN_DOCS {
+        out.push_str(&format!("| `{c}` | {d} |\n"));
+    }
+    out.push_str(
+        "\nStudies and exports:\n\n| file | columns | meaning (unit) |\n| --- | --- | --- |\n",
+    );
+    for (f, c, d) in OTHER_COLUMN_DOCS {
+        let c = c
+            .split(", ")
+            .map(|x| format!("`{x}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        out.push_str(&format!("| `{f}` | {c} | {d} |\n"));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::export::{COMPONENT_COLUMNS, STUDY_SUMMARY_COLUMNS, TABLE_COLUMNS};
+
+    #[test]
+    fn every_component_column_is_documented_in_order() {
+        let documented: Vec<&str> = COMPONENT_COLUMN_DOCS.iter().map(|d| d.0).collect();
+        assert_eq!(documented, COMPONENT_COLUMNS);
+    }
+
+    #[test]
+    fn every_other_column_is_documented() {
+        let text = columns_markdown();
+        for c in STUDY_SUMMARY_COLUMNS.iter().chain(&TABLE_COLUMNS) {
+            assert!(text.contains(&format!("`{c}`")), "{c}");
+        }
+    }
+}
