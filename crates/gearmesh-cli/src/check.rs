@@ -170,7 +170,7 @@ fn variant_text(s: &mut String, v: &Variant) {
     );
     let _ = writeln!(
         s,
-        "  sweep: {} positions per mesh cycle × {} cycles = {} positions (Δθ = {:.6}°)",
+        "  sweep: {} positions per mesh cycle × {} cycle(s) = {} positions (Δθ = {:.6}°)",
         a.sweep.positions_per_cycle,
         a.sweep.cycles,
         a.sweep.len(),

@@ -423,7 +423,7 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
         };
         plots::render_all(&staging.path("."), &set)?;
     }
-    let mut files: Vec<String> = std::fs::read_dir(&staging.path("."))
+    let mut files: Vec<String> = std::fs::read_dir(staging.path("."))
         .context("listing the results")?
         .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
         .collect();

@@ -352,7 +352,7 @@ pub fn load_text(text: &str) -> Result<Loaded, InputError> {
 mod tests {
     use super::*;
 
-    const BASE: &str = "[pair]\nmodule_mm = 1.0\nface_width_mm = 20.0\n[pinion]\nteeth = 40\nbore_radius_mm = 6.0\n[gear]\nteeth = 40\nbore_radius_mm = 6.0\n";
+    const BASE: &str = "[pair]\nmodule_mm = 1.0\npressure_angle_deg = 20.0\nface_width_mm = 20.0\n[pinion]\nteeth = 40\nbore_radius_mm = 6.0\n[gear]\nteeth = 40\nbore_radius_mm = 6.0\n";
 
     #[test]
     fn study_values_become_variants() {
@@ -365,12 +365,11 @@ mod tests {
 
     #[test]
     fn study_creates_missing_tables() {
-        let text = format!(
-            "{BASE}[pinion.tip_relief]\nlength_mm = 0.5\n[study]\nkey = \"gear.tip_relief.amplitude_um\"\nvalues = [5]\n"
-        );
+        let text = format!("{BASE}[study]\nkey = \"gear.tip_relief.length_mm\"\nvalues = [0.5]\n");
         let l = load_text(&text).unwrap();
         let r = l.variants[0].analysis.deviations.gear_relief.unwrap();
-        assert!((r.amplitude - 5e-6).abs() < 1e-18);
+        assert!((r.length - 0.5e-3).abs() < 1e-15);
+        assert!(l.variants[0].analysis.deviations.pinion_relief.is_none());
     }
 
     #[test]
@@ -378,7 +377,7 @@ mod tests {
         let text = format!("{BASE}[study]\nkey = \"load.torque\"\nvalues = [20]\n");
         let e = load_text(&text).unwrap_err().to_string();
         assert!(e.contains("did you mean `load.torque_nm`?"), "{e}");
-        assert!(e.contains("line 11"), "{e}");
+        assert!(e.contains("line 12"), "{e}");
     }
 
     #[test]

@@ -247,6 +247,14 @@ fn padded(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
     (lo - pad * span, hi + pad * span)
 }
 
+/// Raises the top of `y` so that a legend of `entries` lines fits above the data (each line
+/// takes about 4.5 % of the plot height).
+fn headroom(y: (f64, f64), data_hi: f64, entries: usize) -> (f64, f64) {
+    let f = (0.045 * entries as f64 + 0.04).min(0.6);
+    let top = data_hi + f / (1.0 - f) * (data_hi - y.0);
+    (y.0, top.max(y.1))
+}
+
 fn min_max<'a>(it: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     it.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
         (a.min(v), b.max(v))
@@ -439,7 +447,7 @@ where
     let e = exponent(hi);
     let scale = 10f64.powi(e);
     let y = padded(lo / scale, hi / scale, 0.12);
-    let y = (y.0, y.1 + 0.08 * (y.1 - y.0) * vs.len().min(8) as f64 / 2.0);
+    let y = headroom(y, hi / scale, vs.len() + 1);
     let x = x_range(vs);
     let mut chart = axes(
         &body,
@@ -483,19 +491,10 @@ where
 }
 
 fn x_range(vs: &[VariantResult]) -> (f64, f64) {
+    // Whole mesh cycles: the sweep ends one step before the next cycle starts.
     let end = vs
         .iter()
-        .map(|v| {
-            let t = &v.trace;
-            // The sweep ends one step before the next cycle starts: show whole cycles.
-            let ppc = v.positions_per_cycle as f64;
-            let cycles =
-                ((t.angle_deg.last().copied().unwrap_or(0.0) / v.cycle_angle.to_degrees()) * ppc
-                    / (ppc - 1.0).max(1.0))
-                .ceil()
-                .max(1.0);
-            cycles * v.cycle_angle.to_degrees()
-        })
+        .map(|v| v.cycles as f64 * v.cycle_angle.to_degrees())
         .fold(0.0, f64::max);
     (0.0, end)
 }
@@ -514,11 +513,17 @@ where
             .flat_map(|v| v.trace.lste_um.iter().chain(v.trace.nste_um.iter())),
     );
     let (lo, hi) = (lo.min(0.0), hi);
+    let nste_differs = vs.len() > 1
+        && vs.iter().any(|w| {
+            w.trace
+                .nste_um
+                .iter()
+                .zip(&vs[0].trace.nste_um)
+                .any(|(a, b)| (a - b).abs() > 1e-9)
+        });
     let y = padded(lo, hi, 0.1);
-    let y = (
-        y.0,
-        y.1 + 0.1 * (y.1 - y.0) * (vs.len().min(8) as f64 / 2.0 + 1.0),
-    );
+    let entries = 1 + vs.len() * if nste_differs { 2 } else { 1 } + usize::from(!nste_differs);
+    let y = headroom(y, hi, entries);
     let x = x_range(vs);
     let decimals = if y.1 - y.0 < 1.0 {
         3
@@ -560,30 +565,36 @@ where
         l.label(format!("{prefix}LSTE")).legend(move |(x, y)| {
             PathElement::new(vec![(x, y), (x + px(36), y)], line_style(c, 3))
         });
-        let n = chart
+        // NSTE does not depend on the load: draw it once (in grey) unless the study changes it.
+        if i > 0 && !nste_differs {
+            continue;
+        }
+        let nc = if nste_differs {
+            c
+        } else {
+            RGBColor(90, 90, 90)
+        };
+        let label = if nste_differs {
+            format!("{prefix}NSTE")
+        } else if vs.len() > 1 {
+            "NSTE (all variants)".to_string()
+        } else {
+            "NSTE".to_string()
+        };
+        chart
             .draw_series(DashedLineSeries::new(
                 t.angle_deg.iter().zip(&t.nste_um).map(|(&a, &e)| (a, e)),
                 pu(10),
                 pu(7),
-                line_style(c, 2),
+                line_style(nc, 2),
             ))
-            .map_err(err)?;
-        // One NSTE legend entry is enough when the study does not change it.
-        let nste_differs = vs.len() > 1
-            && vs
-                .iter()
-                .any(|w| (w.summary.nste_pp_um - vs[0].summary.nste_pp_um).abs() > 1e-9);
-        if i == 0 || nste_differs {
-            n.label(format!(
-                "{}NSTE",
-                if nste_differs { prefix } else { String::new() }
-            ))
+            .map_err(err)?
+            .label(label)
             .legend(move |(x, y)| {
                 EmptyElement::at((x, y))
-                    + PathElement::new(vec![(0, 0), (px(14), 0)], line_style(c, 2))
-                    + PathElement::new(vec![(px(22), 0), (px(36), 0)], line_style(c, 2))
+                    + PathElement::new(vec![(0, 0), (px(14), 0)], line_style(nc, 2))
+                    + PathElement::new(vec![(px(22), 0), (px(36), 0)], line_style(nc, 2))
             });
-        }
     }
     frame(&mut chart, x, y)?;
     legend(&mut chart, SeriesLabelPosition::UpperRight)?;
@@ -627,7 +638,7 @@ where
         .map(|v| v.contact_ratio * v.cycle_angle.to_degrees())
         .fold(0.0, f64::max);
     let x = (0.0, exit);
-    let y = (0.0, 1.12 + 0.05 * vs.len().min(8) as f64);
+    let y = headroom((0.0, 1.1), 1.02, vs.len() + 1);
     let mut chart = axes(
         &body,
         x,

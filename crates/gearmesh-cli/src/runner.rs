@@ -83,6 +83,8 @@ pub struct VariantResult {
     pub cycle: Samples,
     /// Positions per mesh cycle of the sweep.
     pub positions_per_cycle: usize,
+    /// Mesh cycles of the sweep.
+    pub cycles: usize,
     /// Pinion and gear teeth.
     pub teeth: (u32, u32),
     /// One mesh cycle of pinion rotation (rad).
@@ -193,6 +195,7 @@ pub fn solve(
         trace,
         cycle,
         positions_per_cycle: ppc,
+        cycles: sweep.cycles,
         teeth: (a.pair.pinion.teeth, a.pair.gear.teeth),
         cycle_angle,
         contact_ratio: a.pair.contact_ratio,
