@@ -136,7 +136,7 @@ impl Bar {
             indicatif::ProgressDrawTarget::hidden(),
         );
         if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {wide_bar} {human_pos}/{human_len} positions ({per_sec}, {eta} left)",
+            "{spinner} [{elapsed_precise}] {wide_bar} {human_pos}/{human_len} positions ({eta} left)",
         ) {
             bar.set_style(style);
         }

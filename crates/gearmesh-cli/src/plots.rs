@@ -255,6 +255,37 @@ fn headroom(y: (f64, f64), data_hi: f64, entries: usize) -> (f64, f64) {
     (y.0, top.max(y.1))
 }
 
+/// Drops points closer than about a pixel to the last kept one (in both directions): the
+/// thick-line renderer of the bitmap backend draws a stray spike for a zero-length segment.
+/// A point is kept when it moves by ≥ 1/1000 of the x span or ≥ 1/500 of the y span (≥ 2 px of
+/// the plot area at 2× supersampling); the last point is always kept.
+fn thin(
+    pts: impl IntoIterator<Item = (f64, f64)>,
+    x: (f64, f64),
+    y: (f64, f64),
+) -> Vec<(f64, f64)> {
+    let (tx, ty) = ((x.1 - x.0).abs() / 1000.0, (y.1 - y.0).abs() / 500.0);
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut last_dropped = None;
+    for p in pts {
+        match out.last() {
+            Some(&(a, b)) if (p.0 - a).abs() < tx && (p.1 - b).abs() < ty => last_dropped = Some(p),
+            _ => {
+                out.push(p);
+                last_dropped = None;
+            }
+        }
+    }
+    if let Some(p) = last_dropped {
+        // p is within a pixel of the last kept point: let it take that point's place.
+        if out.len() > 1 {
+            out.pop();
+            out.push(p);
+        }
+    }
+    out
+}
+
 fn min_max<'a>(it: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     it.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
         (a.min(v), b.max(v))
@@ -474,7 +505,7 @@ where
             .zip(&v.trace.k_mesh)
             .map(|(&a, &k)| (a, k / scale));
         let s = chart
-            .draw_series(LineSeries::new(pts, line_style(c, 3)))
+            .draw_series(LineSeries::new(thin(pts, x, y), line_style(c, 3)))
             .map_err(err)?;
         let label = if vs.len() == 1 {
             "K_mesh".to_string()
@@ -553,7 +584,11 @@ where
         let t = &v.trace;
         let l = chart
             .draw_series(LineSeries::new(
-                t.angle_deg.iter().zip(&t.lste_um).map(|(&a, &e)| (a, e)),
+                thin(
+                    t.angle_deg.iter().zip(&t.lste_um).map(|(&a, &e)| (a, e)),
+                    x,
+                    y,
+                ),
                 line_style(c, 3),
             ))
             .map_err(err)?;
@@ -583,7 +618,11 @@ where
         };
         chart
             .draw_series(DashedLineSeries::new(
-                t.angle_deg.iter().zip(&t.nste_um).map(|(&a, &e)| (a, e)),
+                thin(
+                    t.angle_deg.iter().zip(&t.nste_um).map(|(&a, &e)| (a, e)),
+                    x,
+                    y,
+                ),
                 pu(10),
                 pu(7),
                 line_style(nc, 2),
@@ -609,8 +648,12 @@ pub fn engagement(v: &VariantResult) -> (Vec<f64>, Vec<f64>, Vec<u8>) {
     let cycle_deg = v.cycle_angle.to_degrees();
     let exit = v.contact_ratio * cycle_deg;
     let (mut xs, mut ys, mut loaded) = (Vec::new(), Vec::new(), Vec::new());
+    // At most about MAX_TRACE_POINTS points over the ≤ MAX_PAIRS cycles of an engagement.
+    let step = (c.len() * gearmesh::solver::MAX_PAIRS)
+        .div_ceil(crate::runner::MAX_TRACE_POINTS)
+        .max(1);
     for j in 0..gearmesh::solver::MAX_PAIRS {
-        for (i, &a) in c.angle_deg.iter().enumerate() {
+        for (i, &a) in c.angle_deg.iter().enumerate().step_by(step) {
             let th = j as f64 * cycle_deg + a;
             if th > exit + 1e-9 * cycle_deg {
                 break;
@@ -658,7 +701,10 @@ where
             variant_label(set, v)
         };
         chart
-            .draw_series(LineSeries::new(a.into_iter().zip(s), line_style(c, 3)))
+            .draw_series(LineSeries::new(
+                thin(a.into_iter().zip(s), x, y),
+                line_style(c, 3),
+            ))
             .map_err(err)?
             .label(label)
             .legend(move |(x, y)| {
@@ -833,6 +879,19 @@ mod tests {
         // 2×2 RGB image → 1 pixel: the mean of each channel (rounded).
         let buf = [0, 10, 255, 2, 10, 255, 4, 10, 0, 6, 11, 0];
         assert_eq!(downsample(&buf, 2, 2, 2), vec![3, 10, 128]);
+    }
+
+    #[test]
+    fn thin_keeps_jumps_and_drops_duplicates() {
+        let pts = vec![
+            (0.0, 0.0),
+            (0.0001, 0.0),
+            (0.5, 0.0),
+            (0.5, 1.0),
+            (1.0, 1.0),
+        ];
+        let t = thin(pts, (0.0, 1.0), (0.0, 1.0));
+        assert_eq!(t, vec![(0.0, 0.0), (0.5, 0.0), (0.5, 1.0), (1.0, 1.0)]);
     }
 
     #[test]
