@@ -32,6 +32,18 @@ impl Staging {
                     target.display()
                 );
             }
+            // Never replace the working folder or one of its parents (`--out .`).
+            let canonical = target
+                .canonicalize()
+                .with_context(|| format!("cannot resolve {}", target.display()))?;
+            if let Ok(cwd) = std::env::current_dir() {
+                if cwd.starts_with(&canonical) {
+                    bail!(
+                        "output folder {} is the working folder or one of its parents: choose a new folder for --out",
+                        target.display()
+                    );
+                }
+            }
             if !is_replaceable(target)? {
                 bail!(
                     "output folder {} exists and is not a gearmesh result (no summary.json): refusing to mix results; choose another --out or remove it",

@@ -77,6 +77,61 @@ fn run_csv_json_and_exports() {
     golden("small_fourier.json", &read("fourier.json"));
     let stdout = text(&out.stdout).replace(&dir.path().display().to_string(), "TMP");
     golden("small_stdout.txt", &stdout);
+
+    // The Fourier mean is the mean of the cycle's samples, and its amplitudes are the engine's
+    // order spectrum (both 2|X_h|/M): equal to round-off.
+    let f: serde_json::Value = serde_json::from_str(&read("fourier.json")).unwrap();
+    let s: serde_json::Value = serde_json::from_str(&read("summary.json")).unwrap();
+    let k = &f["variants"][0]["k_mesh_n_per_m"];
+    let mean = s["k_mesh_mean_n_per_m"].as_f64().unwrap();
+    assert!((k["mean"].as_f64().unwrap() - mean).abs() < 1e-12 * mean);
+    for (h, o) in k["harmonics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(s["k_mesh_orders"].as_array().unwrap())
+    {
+        assert_eq!(h["order_pinion"], o["order"]);
+        let (a, b) = (
+            h["amplitude"].as_f64().unwrap(),
+            o["amplitude"].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() < 1e-9 * mean, "{a} vs {b}");
+    }
+    // The table is the sweep grid of the cycle plus a closing row equal to the first.
+    let table = read("table.csv");
+    let rows: Vec<&str> = table.lines().skip(1).collect();
+    assert_eq!(rows.len(), 25);
+    assert_eq!(
+        rows[0].split(',').skip(2).collect::<Vec<_>>(),
+        rows[24].split(',').skip(2).collect::<Vec<_>>()
+    );
+    let mesh = read("mesh.csv");
+    for (t, m) in rows.iter().zip(mesh.lines().skip(1)) {
+        let t: Vec<&str> = t.split(',').collect();
+        let m: Vec<&str> = m.split(',').collect();
+        assert_eq!(
+            &t[1..5],
+            &m[0..4],
+            "angle, K_mesh, NSTE, LSTE as in mesh.csv"
+        );
+    }
+}
+
+#[test]
+fn working_folder_is_never_replaced() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = gearmesh(&["run", "-o", "res", "--no-plots", "-q"], dir.path());
+    assert!(first.status.success());
+    let res = dir.path().join("res");
+    let out = gearmesh(&["run", "-o", ".", "--no-plots", "-q"], &res);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("is the working folder"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(res.join("summary.json").is_file());
 }
 
 #[test]
