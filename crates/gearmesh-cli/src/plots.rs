@@ -181,7 +181,6 @@ fn page<DB: DrawingBackend>(
     set: &FigureSet,
 ) -> Result<DrawingArea<DB, Shift>> {
     root.fill(&WHITE).map_err(err)?;
-    let (top, body) = root.split_vertically(pu(110));
     let w = root.dim_in_pixel().0 as i32;
     let title = match set.study_key {
         Some(k) => format!("{title}: study of {k}"),
@@ -195,15 +194,47 @@ fn page<DB: DrawingBackend>(
                 plotters::style::text_anchor::VPos::Top,
             ))
     };
+    let settings_style = centred(25.0).color(&RGBColor(60, 60, 60));
+    let lines = wrap_settings(set.settings, |t| {
+        root.estimate_text_size(t, &settings_style)
+            .map(|(tw, _)| tw as i32)
+            .unwrap_or(0)
+            <= w - px(60)
+    });
+    let (top, body) = root.split_vertically(pu(80 + 32 * lines.len() as u32));
     top.draw(&Text::new(title, (w / 2, px(18)), centred(38.0)))
         .map_err(err)?;
-    top.draw(&Text::new(
-        set.settings.to_string(),
-        (w / 2, px(68)),
-        centred(25.0).color(&RGBColor(60, 60, 60)),
-    ))
-    .map_err(err)?;
+    for (n, line) in lines.into_iter().enumerate() {
+        top.draw(&Text::new(
+            line,
+            (w / 2, px(68 + 32 * n as i32)),
+            settings_style.clone(),
+        ))
+        .map_err(err)?;
+    }
     Ok(body.margin(0, pu(20), pu(20), pu(50)))
+}
+
+/// Splits the settings line at its commas into as few lines as fit (`fits` measures a line).
+fn wrap_settings(settings: &str, fits: impl Fn(&str) -> bool) -> Vec<String> {
+    let items: Vec<&str> = settings.split(", ").collect();
+    let mut lines: Vec<String> = Vec::new();
+    let mut cur = String::new();
+    for it in items {
+        let candidate = if cur.is_empty() {
+            it.to_string()
+        } else {
+            format!("{cur}, {it}")
+        };
+        if cur.is_empty() || fits(&candidate) {
+            cur = candidate;
+        } else {
+            lines.push(format!("{cur},"));
+            cur = it.to_string();
+        }
+    }
+    lines.push(cur);
+    lines
 }
 
 fn superscript(n: i32) -> String {
@@ -892,6 +923,13 @@ mod tests {
         ];
         let t = thin(pts, (0.0, 1.0), (0.0, 1.0));
         assert_eq!(t, vec![(0.0, 0.0), (0.5, 0.0), (0.5, 1.0), (1.0, 1.0)]);
+    }
+
+    #[test]
+    fn settings_wrap_at_commas() {
+        let l = wrap_settings("aaa, bbb, ccc", |t| t.len() <= 8);
+        assert_eq!(l, vec!["aaa, bbb,", "ccc"]);
+        assert_eq!(wrap_settings("a, b", |_| true), vec!["a, b"]);
     }
 
     #[test]
