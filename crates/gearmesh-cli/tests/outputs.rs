@@ -20,8 +20,15 @@ fn write_input(dir: &Path, name: &str, text: &str) -> PathBuf {
 }
 
 fn run(input: &Path, out: &Path) -> Output {
+    run_with(input, out, &["--quiet"])
+}
+
+/// `gearmesh run --no-plots EXTRA… --out OUT INPUT` (figures are tested in figures.rs).
+fn run_with(input: &Path, out: &Path, extra: &[&str]) -> Output {
     Command::new(BIN)
-        .args(["run", "--quiet", "--out"])
+        .args(["run", "--no-plots"])
+        .args(extra)
+        .arg("--out")
         .arg(out)
         .arg(input)
         .output()
@@ -174,7 +181,8 @@ fn every_warning_reaches_summary_json() {
         + "[pinion.tip_relief]\namplitude_um = 1000.0\nlength_mm = 2.2\nlength_measure = \"line_of_action\"\n";
     let input = write_input(tmp.path(), "in.toml", &text);
     let out = tmp.path().join("out");
-    let o = run(&input, &out);
+    // Not --quiet: the warnings are printed as well as written.
+    let o = run_with(&input, &out, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
