@@ -263,6 +263,63 @@ fn check_exports(args: &RunArgs, loaded: &Loaded) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Runs the `[tolerance]` Monte Carlo study of `variant` on all rayon threads (bit-identical to
+/// a serial run) and writes `tolerance.csv` (one row per sample) and `tolerance_summary.json`.
+fn run_tolerance(
+    variant: &Variant,
+    study: &gearmesh::tolerance::ToleranceStudy,
+    staging: &output_dir::Staging,
+    args: &RunArgs,
+) -> Result<gearmesh::tolerance::ToleranceResult, Failure> {
+    let a = &variant.analysis;
+    let prepared = a.prepare();
+    let mut bar = Bar::new(study.samples as u64, args.quiet);
+    let result =
+        gearmesh::tolerance::run_study(&prepared, study, &a.deviations, a.force(), &a.sweep, true)
+            .map_err(|e| anyhow::anyhow!("tolerance study: {e}"))?;
+    bar.advance(study.samples as u64);
+    bar.finish();
+    let mut w = csv::Writer::from_writer(staging.create("tolerance.csv")?);
+    let mut header = vec!["sample".to_string()];
+    header.extend(study.vary.iter().map(|(k, _, _)| k.clone()));
+    header.extend(["lste_pp_um", "k_mesh_mean_n_per_m", "k_mesh_ripple_n_per_m"].map(String::from));
+    w.write_record(&header).context("writing tolerance.csv")?;
+    for s in &result.samples {
+        let mut row = vec![s.index.to_string()];
+        row.extend(s.values.iter().map(|v| export::num(*v)));
+        row.extend([s.lste_pp_um, s.k_mesh_mean_n_per_m, s.k_mesh_ripple_n_per_m].map(export::num));
+        w.write_record(&row).context("writing tolerance.csv")?;
+    }
+    w.flush().context("writing tolerance.csv")?;
+    let doc = serde_json::json!({
+        "samples": study.samples,
+        "seed": study.seed,
+        "positions_per_cycle": a.sweep.positions_per_cycle,
+        "vary": study.vary.iter().map(|(k, _, d)| serde_json::json!({"parameter": k, "distribution": d})).collect::<Vec<_>>(),
+        "lste_pp_um": result.lste_pp_um,
+        "k_mesh_mean_n_per_m": result.k_mesh_mean_n_per_m,
+        "k_mesh_ripple_n_per_m": result.k_mesh_ripple_n_per_m,
+    });
+    serde_json::to_writer_pretty(staging.create("tolerance_summary.json")?, &doc)
+        .context("writing tolerance_summary.json")?;
+    Ok(result)
+}
+
+/// One line summarising a tolerance study.
+fn tolerance_line(t: &gearmesh::tolerance::ToleranceResult) -> String {
+    let (l, k) = (&t.lste_pp_um, &t.k_mesh_mean_n_per_m);
+    format!(
+        "tolerance: {} samples, LSTE p-p median {:.4} µm (p5 {:.4}, p95 {:.4}), K_mesh mean median {:.4e} N/m (p5 {:.4e}, p95 {:.4e})\n",
+        t.samples.len(),
+        l.p50,
+        l.p5,
+        l.p95,
+        k.p50,
+        k.p5,
+        k.p95
+    )
+}
+
 /// What `run` reports back (for the summary line and tests).
 #[derive(Debug)]
 pub struct RunOutcome {
@@ -278,6 +335,18 @@ pub struct RunOutcome {
 pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
     let loaded = crate::config::load(args.config.as_deref())?;
     check_exports(args, &loaded)?;
+    if loaded.study.is_some()
+        && loaded
+            .variants
+            .iter()
+            .any(|v| v.analysis.tolerance.is_some())
+    {
+        return Err(Failure::input(
+            "tolerance",
+            "",
+            "a [tolerance] study cannot be combined with a [study]: run them from separate files",
+        ));
+    }
     let staging = output_dir::Staging::new(&args.out)?;
     let total: u64 = loaded
         .variants
@@ -416,8 +485,15 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
             }
         }
     }
+    let tolerance = match &loaded.variants[0].analysis.tolerance {
+        Some(study) => Some(run_tolerance(&loaded.variants[0], study, &staging, args)?),
+        None => None,
+    };
     if !args.no_plots {
         let settings = settings_line(&loaded.variants[0], study_key);
+        if let Some(t) = &tolerance {
+            plots::render_tolerance(&staging.path("."), t, &settings)?;
+        }
         let set = plots::FigureSet {
             variants: &results,
             study_key,
@@ -444,8 +520,9 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
                 .context("reading result.json back")?,
             (Format::Csv, None) => {
                 let s = &results[0].summary;
+                let tol = tolerance.as_ref().map(tolerance_line).unwrap_or_default();
                 format!(
-                    "gearmesh: {} positions, contact ratio {:.4}, K_mesh mean {:.4e} N/m (min {:.4e}, max {:.4e}), LSTE p-p {:.4} µm\nresults in {}\n",
+                    "gearmesh: {} positions, contact ratio {:.4}, K_mesh mean {:.4e} N/m (min {:.4e}, max {:.4e}), LSTE p-p {:.4} µm\n{tol}results in {}\n",
                     loaded.variants[0].analysis.sweep.len(),
                     s.contact_ratio,
                     s.k_mesh_mean_n_per_m,

@@ -25,6 +25,8 @@ fn example_value<'a>(key: &str, default: &'a str) -> &'a str {
         "radius_mm" => "[19.5, 20.0, 20.5]",
         "deviation_um" => "[0.0, 1.0, 3.0]",
         "harmonics" => "[{ order = 1, amplitude_um = 1.0, phase_rad = 0.0 }]",
+        "samples" => "1000",
+        "vary" => "[{ parameter = \"pinion.tip_relief.amplitude_um\", distribution = \"uniform\", low = 8.0, high = 16.0 }]",
         _ => documented(),
     }
 }

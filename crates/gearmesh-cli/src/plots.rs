@@ -127,35 +127,169 @@ fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
     anyhow!("drawing a figure: {e}")
 }
 
+/// Something drawable on any plotters backend (the PNG and the SVG of one figure).
+trait Figure {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Renders `fig` into `dir` as `<name>.png` (supersampled) and `<name>.svg`.
+fn save(dir: &Path, name: &str, fig: &impl Figure) -> Result<[String; 2]> {
+    register_font();
+    let png = dir.join(format!("{name}.png"));
+    let (w, h) = (SIZE.0 * SUPERSAMPLE, SIZE.1 * SUPERSAMPLE);
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    SCALE.with(|k| k.set(SUPERSAMPLE));
+    let drawn = (|| {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        fig.draw(&root)?;
+        root.present().map_err(err)
+    })();
+    SCALE.with(|k| k.set(1));
+    drawn?;
+    let small = downsample(&buf, w, h, SUPERSAMPLE);
+    image::save_buffer(&png, &small, SIZE.0, SIZE.1, image::ColorType::Rgb8)
+        .map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
+    let svg = dir.join(format!("{name}.svg"));
+    {
+        let root = SVGBackend::new(&svg, SIZE).into_drawing_area();
+        fig.draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    Ok([format!("{name}.png"), format!("{name}.svg")])
+}
+
+struct MeshFigure<'a> {
+    which: usize,
+    set: &'a FigureSet<'a>,
+}
+
+impl Figure for MeshFigure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw(self.which, root, self.set)
+    }
+}
+
 /// Renders the four figures into `dir` as `<name>.png` and `<name>.svg`; returns the file names.
 pub fn render_all(dir: &Path, set: &FigureSet) -> Result<Vec<String>> {
-    register_font();
     let mut files = Vec::new();
-    for (i, name) in FIGURES.iter().enumerate() {
-        let png = dir.join(format!("{name}.png"));
-        let (w, h) = (SIZE.0 * SUPERSAMPLE, SIZE.1 * SUPERSAMPLE);
-        let mut buf = vec![255u8; (w * h * 3) as usize];
-        SCALE.with(|k| k.set(SUPERSAMPLE));
-        let drawn = (|| {
-            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-            draw(i, &root, set)?;
-            root.present().map_err(err)
-        })();
-        SCALE.with(|k| k.set(1));
-        drawn?;
-        let small = downsample(&buf, w, h, SUPERSAMPLE);
-        image::save_buffer(&png, &small, SIZE.0, SIZE.1, image::ColorType::Rgb8)
-            .map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
-        let svg = dir.join(format!("{name}.svg"));
-        {
-            let root = SVGBackend::new(&svg, SIZE).into_drawing_area();
-            draw(i, &root, set)?;
-            root.present().map_err(err)?;
-        }
-        files.push(format!("{name}.png"));
-        files.push(format!("{name}.svg"));
+    for (which, name) in FIGURES.iter().enumerate() {
+        files.extend(save(dir, name, &MeshFigure { which, set })?);
     }
     Ok(files)
+}
+
+/// File name (without extension) of the tolerance-study figure.
+pub const TOLERANCE_FIGURE: &str = "fig_e_tolerance";
+
+struct ToleranceFigure<'a> {
+    result: &'a gearmesh::tolerance::ToleranceResult,
+    settings: &'a str,
+}
+
+impl Figure for ToleranceFigure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let set = FigureSet {
+            variants: &[],
+            study_key: None,
+            settings: self.settings,
+        };
+        let title = format!("Tolerance study: {} samples", self.result.samples.len());
+        let body = page(root, &title, &set)?;
+        let (left, right) = body.split_horizontally(body.dim_in_pixel().0 / 2);
+        let lste: Vec<f64> = self.result.samples.iter().map(|s| s.lste_pp_um).collect();
+        let kmean: Vec<f64> = self
+            .result
+            .samples
+            .iter()
+            .map(|s| s.k_mesh_mean_n_per_m)
+            .collect();
+        histogram(
+            &left,
+            &lste,
+            1.0,
+            &self.result.lste_pp_um,
+            "LSTE peak-to-peak (µm)",
+        )?;
+        let e = exponent(self.result.k_mesh_mean_n_per_m.max);
+        histogram(
+            &right,
+            &kmean,
+            10f64.powi(-e),
+            &self.result.k_mesh_mean_n_per_m,
+            &format!("mean mesh stiffness K_mesh (10{} N/m)", superscript(e)),
+        )?;
+        Ok(())
+    }
+}
+
+/// A histogram of `values·scale` with the 5th, 50th and 95th percentiles marked.
+fn histogram<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    values: &[f64],
+    scale: f64,
+    stats: &gearmesh::tolerance::Distribution1,
+    x_desc: &str,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let bins = ((values.len() as f64).sqrt().ceil() as usize).clamp(5, 60);
+    let (lo, hi) = (stats.min * scale, stats.max * scale);
+    let width = if hi > lo {
+        (hi - lo) / bins as f64
+    } else {
+        1e-9_f64.max(lo.abs() * 1e-6)
+    };
+    let mut counts = vec![0usize; bins];
+    for v in values {
+        let k = (((v * scale - lo) / width) as usize).min(bins - 1);
+        counts[k] += 1;
+    }
+    let top = counts.iter().copied().max().unwrap_or(1) as f64 * 1.35;
+    let x = (lo - width, lo + width * (bins as f64 + 1.0));
+    let mut chart = axes(area, x, (0.0, top), x_desc, "samples", 0)?;
+    chart
+        .draw_series(counts.iter().enumerate().map(|(k, &c)| {
+            let x0 = lo + width * k as f64;
+            Rectangle::new(
+                [(x0, 0.0), (x0 + width, c as f64)],
+                RGBColor(120, 150, 200).filled(),
+            )
+        }))
+        .map_err(err)?;
+    for (p, label, style) in [
+        (stats.p5, "p5", line_style(BLACK, 2)),
+        (stats.p50, "median", line_style(RGBColor(200, 40, 40), 3)),
+        (stats.p95, "p95", line_style(BLACK, 2)),
+    ] {
+        chart
+            .draw_series(LineSeries::new(
+                [(p * scale, 0.0), (p * scale, top / 1.35)],
+                style,
+            ))
+            .map_err(err)?
+            .label(format!("{label} {}", trim(p * scale)))
+            .legend(move |(x, y)| PathElement::new([(x - px(8), y), (x + px(28), y)], style));
+    }
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    frame(&mut chart, x, (0.0, top))
+}
+
+/// Renders the tolerance-study figure (histograms of LSTE p-p and mean K_mesh) into `dir`.
+pub fn render_tolerance(
+    dir: &Path,
+    result: &gearmesh::tolerance::ToleranceResult,
+    settings: &str,
+) -> Result<Vec<String>> {
+    Ok(save(dir, TOLERANCE_FIGURE, &ToleranceFigure { result, settings })?.to_vec())
 }
 
 fn draw<DB: DrawingBackend>(

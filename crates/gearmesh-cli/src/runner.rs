@@ -2,7 +2,7 @@
 //! bounded in-memory copies are kept for the figures and the dynamics exports.
 
 use gearmesh::deviations::PreparedDeviations;
-use gearmesh::mesh_cycle::{solve_position, SummaryBuilder};
+use gearmesh::mesh_cycle::{for_each_position_parallel, SummaryBuilder};
 use gearmesh::solver::MAX_PAIRS;
 use gearmesh::{PreparedPair, Summary, SweepPoint, Warning};
 
@@ -171,20 +171,30 @@ pub fn solve(
     let mut cycle = Samples::with_stride(ppc.div_ceil(MAX_CYCLE_SAMPLES));
     let cycle_angle = a.pair.mesh_cycle_angle();
     const BATCH: u64 = 256;
-    for i in 0..n {
-        let p = solve_position(&prepared, &deviations, force, &sweep, i)
-            .map_err(|e| anyhow::anyhow!("solving the mesh: {e}"))?;
-        summary.push(&p);
+    // Positions are solved in parallel chunks (bit-identical to serial) and handed over in order.
+    let mut failure: Option<anyhow::Error> = None;
+    for_each_position_parallel(&prepared, &deviations, force, &sweep, |p| {
+        if failure.is_some() {
+            return;
+        }
+        let i = p.index;
+        summary.push(p);
         if i % trace.stride == 0 || i + 1 == n {
-            trace.push(p.theta.to_degrees(), &p);
+            trace.push(p.theta.to_degrees(), p);
         }
         if i < ppc && i % cycle.stride == 0 {
-            cycle.push(p.result.theta_loc.to_degrees(), &p);
+            cycle.push(p.result.theta_loc.to_degrees(), p);
         }
-        sink(&p)?;
+        if let Err(e) = sink(p) {
+            failure = Some(e);
+        }
         if (i as u64 + 1) % BATCH == 0 {
             progress.advance(BATCH);
         }
+    })
+    .map_err(|e| anyhow::anyhow!("solving the mesh: {e}"))?;
+    if let Some(e) = failure {
+        return Err(e);
     }
     progress.advance(n as u64 % BATCH);
     // Every warning: fitted ranges, input notes and run-level findings (a pair never loaded).

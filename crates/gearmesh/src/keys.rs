@@ -48,6 +48,9 @@ pub const KEYS: &[KeyDoc] = &[
     KeyDoc { path: "model.tooth_form", default: "\"chen_shao\"", doc: "tooth model: \"chen_shao\" (the paper: straight root below the base circle) | \"generated\" (rack-generated involute + trochoidal fillet, MODEL.md §12; undercut is an error)" },
     KeyDoc { path: "sweep.positions_per_cycle", default: "360", doc: "positions per mesh cycle" },
     KeyDoc { path: "sweep.cycles", default: "1", doc: "number of mesh cycles" },
+    KeyDoc { path: "tolerance.samples", default: "required with [tolerance]", doc: "Monte Carlo samples of the tolerance study (each solves one mesh cycle of the sweep)" },
+    KeyDoc { path: "tolerance.seed", default: "1", doc: "seed of the per-sample random streams (results are reproducible and order-independent)" },
+    KeyDoc { path: "tolerance.vary", default: "required with [tolerance]", doc: "varied deviations: [{ parameter, distribution = \"uniform\", low, high }] or [{ parameter, distribution = \"normal\", mean, std, low, high }]; parameter = {pinion,gear}.tip_relief.{amplitude_um,length_mm} | profile_error.harmonics[K].{amplitude_um,phase_rad}, in the parameter's unit" },
 ];
 
 /// Every concrete dotted key (with `{gear}` expanded to `pinion` and `gear`).
@@ -117,7 +120,7 @@ pub fn check_unknown_keys(table: &toml::Table, text: &str, out: &mut Vec<InputPr
             } else {
                 format!("{prefix}.{k}")
             };
-            if path == "study" || path == "profile_error.harmonics" {
+            if path == "study" || path == "profile_error.harmonics" || path == "tolerance.vary" {
                 continue;
             }
             let is_leaf = known.contains(&path);

@@ -104,6 +104,34 @@ pub fn for_each_position(
     Ok(())
 }
 
+/// Positions solved together per parallel chunk (bounded memory: ~1 kB per position).
+pub const PARALLEL_CHUNK: usize = 1024;
+
+/// Like [`for_each_position`], but each chunk of [`PARALLEL_CHUNK`] positions is solved on all
+/// rayon threads before being handed to `sink` in order. Every position is independent, so the
+/// results are bit-identical to the serial run.
+pub fn for_each_position_parallel(
+    prepared: &PreparedPair,
+    deviations: &PreparedDeviations,
+    force: f64,
+    sweep: &Sweep,
+    mut sink: impl FnMut(&SweepPoint),
+) -> Result<(), PositionError> {
+    use rayon::prelude::*;
+    let n = sweep.len();
+    let mut start = 0;
+    while start < n {
+        let end = (start + PARALLEL_CHUNK).min(n);
+        let chunk: Vec<SweepPoint> = (start..end)
+            .into_par_iter()
+            .map(|i| solve_position(prepared, deviations, force, sweep, i))
+            .collect::<Result<_, _>>()?;
+        chunk.iter().for_each(&mut sink);
+        start = end;
+    }
+    Ok(())
+}
+
 /// Solves the whole sweep and keeps every position.
 pub fn run_sweep(
     prepared: &PreparedPair,

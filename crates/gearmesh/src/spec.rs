@@ -257,6 +257,9 @@ pub struct InputSpec {
     pub model: ModelSpec,
     /// `[sweep]`.
     pub sweep: SweepSpec,
+    /// `[tolerance]`: a Monte Carlo tolerance study over the deviations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<crate::tolerance::ToleranceSpec>,
     /// `[study]`: one parameter study, interpreted by the front end (not by the engine).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub study: Option<toml::Table>,
@@ -347,6 +350,8 @@ pub struct Analysis {
     pub torque: f64,
     /// The positions.
     pub sweep: Sweep,
+    /// A Monte Carlo tolerance study over the deviations, when `[tolerance]` is given.
+    pub tolerance: Option<crate::tolerance::ToleranceStudy>,
 }
 
 struct Collector(Vec<InputProblem>);
@@ -885,7 +890,7 @@ impl TryFrom<&InputSpec> for Analysis {
             return Err(InputError { problems: c.0 });
         };
         let m = &spec.model;
-        Ok(Analysis {
+        let mut analysis = Analysis {
             pair,
             settings: ModelSettings {
                 contact: m.contact,
@@ -901,7 +906,15 @@ impl TryFrom<&InputSpec> for Analysis {
                 positions_per_cycle: ppc as usize,
                 cycles: spec.sweep.cycles as usize,
             },
-        })
+            tolerance: None,
+        };
+        if let Some(t) = &spec.tolerance {
+            analysis.tolerance = Some(
+                crate::tolerance::ToleranceStudy::new(t, &analysis)
+                    .map_err(|problems| InputError { problems })?,
+            );
+        }
+        Ok(analysis)
     }
 }
 
