@@ -58,21 +58,25 @@ fn benches(c: &mut Criterion) {
             black_box(cycle_sum(&a, &p, &d))
         })
     });
-    let prepared = analysis.prepare();
+    let mut prepared = analysis.prepare();
+    prepared.cache_grid(analysis.sweep.positions_per_cycle);
     g.bench_function("prepare only", |b| b.iter(|| black_box(analysis.prepare())));
-    g.bench_function("warm: new torque and deviations, solve cycle", |b| {
-        let mut k = 0u32;
-        b.iter(|| {
-            k = k.wrapping_add(1);
-            let mut a = analysis.clone();
-            a.torque = 40.0 + f64::from(k % 7);
-            if let Some(r) = a.deviations.pinion_relief.as_mut() {
-                r.amplitude = 12e-6 + 1e-7 * f64::from(k % 5);
-            }
-            let d = PreparedDeviations::new(&a.pair, &a.deviations);
-            black_box(cycle_sum(&a, &prepared, &d))
-        })
-    });
+    g.bench_function(
+        "warm: new torque and deviations, solve cycle (cached grid)",
+        |b| {
+            let mut k = 0u32;
+            b.iter(|| {
+                k = k.wrapping_add(1);
+                let mut a = analysis.clone();
+                a.torque = 40.0 + f64::from(k % 7);
+                if let Some(r) = a.deviations.pinion_relief.as_mut() {
+                    r.amplitude = 12e-6 + 1e-7 * f64::from(k % 5);
+                }
+                let d = PreparedDeviations::new(&a.pair, &a.deviations);
+                black_box(cycle_sum(&a, &prepared, &d))
+            })
+        },
+    );
     g.finish();
     let mut r = c.benchmark_group("reference_mode_1000_positions");
     r.sample_size(10);
@@ -92,5 +96,68 @@ fn benches(c: &mut Criterion) {
     r.finish();
 }
 
-criterion_group!(mesh, benches);
+/// Issue 5's tolerance target: 10,000 samples × 360 positions, on both cores and on one.
+fn tolerance(c: &mut Criterion) {
+    let mut spec = everything_on();
+    spec.sweep.positions_per_cycle = 360;
+    let samples: i64 = std::env::var("GEARMESH_BENCH_SAMPLES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(10_000);
+    spec.tolerance = Some(gearmesh::tolerance::ToleranceSpec {
+        samples,
+        seed: 3,
+        vary: [
+            ("pinion.tip_relief.amplitude_um", 8.0, 16.0),
+            ("gear.tip_relief.amplitude_um", 8.0, 16.0),
+            ("pinion.tip_relief.length_mm", 0.2, 0.4),
+            ("profile_error.harmonics[0].phase_rad", 0.0, 6.28),
+        ]
+        .map(|(p, low, high)| gearmesh::tolerance::VarySpec {
+            parameter: p.into(),
+            distribution: gearmesh::tolerance::Distribution::Uniform { low, high },
+        })
+        .to_vec(),
+    });
+    let a = Analysis::try_from(&spec).unwrap();
+    let study = a.tolerance.clone().unwrap();
+    let prepared = a.prepare();
+    let mut g = c.benchmark_group(format!("tolerance_{samples}_samples_x_360_positions"));
+    g.sample_size(10);
+    g.bench_function("parallel (all cores)", |b| {
+        b.iter(|| {
+            gearmesh::tolerance::run_study(
+                &prepared,
+                &study,
+                &a.deviations,
+                a.force(),
+                &a.sweep,
+                true,
+            )
+            .unwrap()
+        })
+    });
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    g.bench_function("one thread", |b| {
+        b.iter(|| {
+            one.install(|| {
+                gearmesh::tolerance::run_study(
+                    &prepared,
+                    &study,
+                    &a.deviations,
+                    a.force(),
+                    &a.sweep,
+                    true,
+                )
+                .unwrap()
+            })
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(mesh, benches, tolerance);
 criterion_main!(mesh);

@@ -82,7 +82,11 @@ impl Analysis {
 
     /// Runs the sweep and summarises it.
     pub fn run(&self) -> Result<RunResult, Error> {
-        let prepared = self.prepare();
+        let mut prepared = self.prepare();
+        if self.sweep.cycles > 1 {
+            // Later cycles repeat the first cycle's geometry.
+            prepared.cache_grid(self.sweep.positions_per_cycle);
+        }
         let dev = PreparedDeviations::new(&self.pair, &self.deviations);
         let points = mesh_cycle::run_sweep(&prepared, &dev, self.force(), &self.sweep)?;
         let mut builder = mesh_cycle::SummaryBuilder::new(&prepared, &self.sweep);

@@ -75,8 +75,9 @@ pub fn solve_position(
     i: usize,
 ) -> Result<SweepPoint, PositionError> {
     let (theta, theta_loc) = sweep.angles(i, prepared.pair().mesh_cycle_angle());
+    let ppc = sweep.positions_per_cycle;
     prepared
-        .evaluate(theta_loc, deviations, force)
+        .evaluate_on_grid(i % ppc, ppc, theta_loc, deviations, force)
         .map(|result| SweepPoint {
             index: i,
             theta,

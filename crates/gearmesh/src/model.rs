@@ -133,6 +133,8 @@ pub struct PreparedPair {
     /// base pitch further): pinion/gear at earlier/later. None when coupling is off or in
     /// reference mode.
     coupling_interpolant: Option<VectorChebyshev<4>>,
+    /// Cached geometry of one sweep grid: (positions per cycle, geometry per position).
+    grid: Option<(usize, Vec<MeshGeometry>)>,
 }
 
 /// Coupling compliances between the teeth of adjacent pairs k and k+1 (m/N).
@@ -223,6 +225,7 @@ impl PreparedPair {
             warnings: Vec::new(),
             domain,
             coupling_interpolant: None,
+            grid: None,
         };
         if settings.coupling && settings.evaluation == Evaluation::Interpolated {
             let (lo, hi) = (domain.0, domain.1 - out.pair.base_pitch);
@@ -460,6 +463,68 @@ impl PreparedPair {
         (n, s)
     }
 
+    /// Everything at local angle θ_loc that depends on the geometry only: the pairs in the
+    /// zone, their positions, tooth compliances and the coupling between adjacent pairs.
+    pub fn mesh_geometry(&self, theta_loc: f64) -> MeshGeometry {
+        let (n, s) = self.pairs_in_zone(theta_loc);
+        let mut g = MeshGeometry {
+            theta_loc,
+            n,
+            pairs: [PairResult::default(); MAX_PAIRS],
+            compliance: [0.0; MAX_PAIRS],
+            coupling: [[0.0; MAX_PAIRS]; MAX_PAIRS],
+        };
+        for k in 0..n {
+            let pr = &mut g.pairs[k];
+            pr.s = s[k];
+            pr.pinion = self.tooth_compliance(Side::Pinion, s[k]);
+            pr.gear = self.tooth_compliance(Side::Gear, s[k]);
+            g.compliance[k] = pr.pinion.total() + pr.gear.total();
+        }
+        for k in 0..n.saturating_sub(1) {
+            let c = self.sweep_adjacent_coupling(s[k]);
+            g.coupling[k][k + 1] = c.pinion_at_earlier + c.gear_at_earlier;
+            g.coupling[k + 1][k] = c.pinion_at_later + c.gear_at_later;
+            g.pairs[k].coupling_next = Some((c.pinion_at_earlier, c.gear_at_earlier));
+            g.pairs[k + 1].coupling_prev = Some((c.pinion_at_later, c.gear_at_later));
+        }
+        g
+    }
+
+    /// Caches [`Self::mesh_geometry`] at the `positions_per_cycle` grid positions of a sweep, so
+    /// that re-solving for a new torque or new deviations (the warm path) skips the compliance
+    /// evaluation. Grids finer than [`MAX_CACHED_POSITIONS`] are not cached (memory).
+    pub fn cache_grid(&mut self, positions_per_cycle: usize) {
+        if positions_per_cycle == 0 || positions_per_cycle > MAX_CACHED_POSITIONS {
+            self.grid = None;
+            return;
+        }
+        let cycle = self.pair.mesh_cycle_angle();
+        let n = positions_per_cycle as f64;
+        let grid = (0..positions_per_cycle)
+            .map(|i| self.mesh_geometry(i as f64 / n * cycle))
+            .collect();
+        self.grid = Some((positions_per_cycle, grid));
+    }
+
+    /// Solves position `local` of a grid of `positions_per_cycle` (at θ_loc), from the cached
+    /// geometry when [`Self::cache_grid`] prepared that grid; identical results either way.
+    pub fn evaluate_on_grid(
+        &self,
+        local: usize,
+        positions_per_cycle: usize,
+        theta_loc: f64,
+        deviations: &PreparedDeviations,
+        force: f64,
+    ) -> Result<PositionResult, SolveError> {
+        match &self.grid {
+            Some((ppc, grid)) if *ppc == positions_per_cycle => {
+                self.solve_geometry(&grid[local], deviations, force)
+            }
+            _ => self.evaluate(theta_loc, deviations, force),
+        }
+    }
+
     /// Solves the mesh at local angle θ_loc for transmitted force F and the deviations.
     pub fn evaluate(
         &self,
@@ -467,12 +532,22 @@ impl PreparedPair {
         deviations: &PreparedDeviations,
         force: f64,
     ) -> Result<PositionResult, SolveError> {
-        let (n, s) = self.pairs_in_zone(theta_loc);
-        let mut pairs = [PairResult::default(); MAX_PAIRS];
+        self.solve_geometry(&self.mesh_geometry(theta_loc), deviations, force)
+    }
+
+    /// The equilibrium of Eqs. (10)–(16) on a prepared geometry.
+    pub fn solve_geometry(
+        &self,
+        geometry: &MeshGeometry,
+        deviations: &PreparedDeviations,
+        force: f64,
+    ) -> Result<PositionResult, SolveError> {
+        let n = geometry.n;
+        let mut pairs = geometry.pairs;
         let mut problem = Problem {
             n,
-            compliance: [0.0; MAX_PAIRS],
-            coupling: [[0.0; MAX_PAIRS]; MAX_PAIRS],
+            compliance: geometry.compliance,
+            coupling: geometry.coupling,
             deviation: [0.0; MAX_PAIRS],
             c_h: self.contact.c_h,
             kappa: self.contact.kappa,
@@ -480,22 +555,11 @@ impl PreparedPair {
         };
         for k in 0..n {
             let pr = &mut pairs[k];
-            pr.s = s[k];
-            pr.pinion = self.tooth_compliance(Side::Pinion, s[k]);
-            pr.gear = self.tooth_compliance(Side::Gear, s[k]);
-            let (ep, eg, epe) = deviations.split(s[k]);
+            let (ep, eg, epe) = deviations.split(pr.s);
             pr.deviation_pinion = ep;
             pr.deviation_gear = eg;
             pr.profile_error = epe;
-            problem.compliance[k] = pr.pinion.total() + pr.gear.total();
             problem.deviation[k] = ep + eg + epe;
-        }
-        for k in 0..n.saturating_sub(1) {
-            let c = self.sweep_adjacent_coupling(s[k]);
-            problem.coupling[k][k + 1] = c.pinion_at_earlier + c.gear_at_earlier;
-            problem.coupling[k + 1][k] = c.pinion_at_later + c.gear_at_later;
-            pairs[k].coupling_next = Some((c.pinion_at_earlier, c.gear_at_earlier));
-            pairs[k + 1].coupling_prev = Some((c.pinion_at_later, c.gear_at_later));
         }
         let sol = problem.solve()?;
         let nste = problem.deviation[..n]
@@ -503,14 +567,20 @@ impl PreparedPair {
             .fold(f64::INFINITY, |m, &e| m.min(e));
         for k in 0..n {
             let pr = &mut pairs[k];
-            pr.force = sol.forces[k];
-            pr.load_share = sol.forces[k] / force;
+            let f = sol.forces[k];
+            pr.force = f;
+            pr.load_share = f / force;
             pr.loaded = sol.loaded[k];
-            pr.contact_deflection = self.contact.deflection(sol.forces[k]);
-            pr.contact_compliance = self.contact.secant_compliance(sol.forces[k]);
+            pr.contact_deflection = self.contact.deflection(f);
+            // Secant compliance δ_h/F from the deflection (one power, not two).
+            pr.contact_compliance = if self.contact.kappa == 1.0 {
+                Some(self.contact.c_h)
+            } else {
+                (f > 0.0).then(|| pr.contact_deflection / f)
+            };
         }
         Ok(PositionResult {
-            theta_loc,
+            theta_loc: geometry.theta_loc,
             n_pairs: n,
             pairs,
             nste,
@@ -521,6 +591,24 @@ impl PreparedPair {
             residual: sol.residual,
         })
     }
+}
+
+/// Finest grid (positions per cycle) that [`PreparedPair::cache_grid`] keeps (~1.3 kB each).
+pub const MAX_CACHED_POSITIONS: usize = 8192;
+
+/// The geometry-only part of one mesh position (see [`PreparedPair::mesh_geometry`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshGeometry {
+    /// Local angle θ_loc (rad).
+    pub theta_loc: f64,
+    /// Pairs in the zone.
+    pub n: usize,
+    /// Per pair: s, tooth compliances and coupling (forces and deviations not yet set).
+    pub pairs: [PairResult; MAX_PAIRS],
+    /// Linear compliance c_i of each pair (m/N).
+    pub compliance: [f64; MAX_PAIRS],
+    /// Coupling C_ij (m/N).
+    pub coupling: [[f64; MAX_PAIRS]; MAX_PAIRS],
 }
 
 /// One tooth pair at one position.

@@ -422,7 +422,10 @@ pub fn run_study(
     sweep: &Sweep,
     parallel: bool,
 ) -> Result<ToleranceResult, PositionError> {
-    let one = |k| run_sample(prepared, study, base, force, sweep, k);
+    // Every sample solves the same grid: cache its geometry once (identical results).
+    let mut cached = prepared.clone();
+    cached.cache_grid(sweep.positions_per_cycle);
+    let one = |k| run_sample(&cached, study, base, force, sweep, k);
     let samples: Vec<SampleResult> = if parallel {
         (0..study.samples)
             .into_par_iter()

@@ -188,3 +188,66 @@ fn mirrored_evaluation_of_eq9_equals_eq8_with_the_teeth_swapped_and_reflected() 
     assert!((e9 - want9).abs() <= 1e-14 * want9.abs());
     assert!((e9 - e8).abs() / e8 < 0.05);
 }
+
+/// The fast path (interpolants, specialised solvers) against the slow reference mode (adaptive
+/// quadrature at every position, no interpolation) on random accepted designs: K_mesh agrees to
+/// 1e-8 relative (issue 5's accuracy target; the interpolants are ~1e-12 accurate).
+#[test]
+fn fast_path_matches_reference_mode_on_random_designs() {
+    use gearmesh::deviations::PreparedDeviations;
+    let mut x: u64 = 0xDEAD_BEEF_1234_5678;
+    let mut rnd = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut designs, mut positions) = (0, 0);
+    let mut worst = 0.0_f64;
+    while designs < 12 {
+        let mut s = InputSpec::paper_table1();
+        s.pinion.teeth = Some(18 + (rnd() * 60.0) as i64);
+        s.gear.teeth = Some(18 + (rnd() * 100.0) as i64);
+        s.pinion.profile_shift = rnd() * 0.6 - 0.1;
+        s.gear.profile_shift = rnd() * 0.6 - 0.3;
+        s.pair.module_mm = Some(0.5 + rnd() * 5.0);
+        s.pair.face_width_mm = Some(5.0 + rnd() * 40.0);
+        let m = s.pair.module_mm.unwrap();
+        s.pinion.bore_radius_mm =
+            Some(m * f64::from(s.pinion.teeth.unwrap() as i32) * (0.12 + 0.15 * rnd()));
+        s.gear.bore_radius_mm =
+            Some(m * f64::from(s.gear.teeth.unwrap() as i32) * (0.12 + 0.15 * rnd()));
+        s.load.torque_nm = 10f64.powf(rnd() * 3.0) * m * m;
+        s.model.coupling = rnd() < 0.8;
+        let r = gearmesh::spec::TipReliefSpec {
+            amplitude_um: 10.0 * m * rnd(),
+            length_mm: 0.4 * m,
+            ..Default::default()
+        };
+        s.pinion.tip_relief = Some(r);
+        let Ok(a) = Analysis::try_from(&s) else {
+            continue;
+        };
+        designs += 1;
+        let fast = PreparedPair::new(a.pair.clone(), a.settings);
+        let slow = PreparedPair::new(
+            a.pair.clone(),
+            ModelSettings {
+                evaluation: Evaluation::Reference,
+                ..a.settings
+            },
+        );
+        let dev = PreparedDeviations::new(&a.pair, &a.deviations);
+        for i in 0..25 {
+            let theta = (i as f64 + 0.5) / 25.0 * a.pair.mesh_cycle_angle();
+            let (f, r) = (
+                fast.evaluate(theta, &dev, a.force()).unwrap(),
+                slow.evaluate(theta, &dev, a.force()).unwrap(),
+            );
+            worst = worst.max((f.k_mesh - r.k_mesh).abs() / r.k_mesh);
+            positions += 1;
+        }
+    }
+    assert_eq!(positions, 300);
+    assert!(worst <= 1e-8, "worst K_mesh difference {worst:e}");
+}

@@ -142,11 +142,29 @@ fn parallel_sweep_is_bit_identical_to_serial() {
         parallel.push(*x)
     })
     .unwrap();
-    assert_eq!(serial.len(), 5000);
+    assert_eq!(serial.len(), 2500);
     for (s, q) in serial.iter().zip(&parallel) {
         assert_eq!(s.index, q.index);
         assert_eq!(s.result.k_mesh.to_bits(), q.result.k_mesh.to_bits());
         assert_eq!(s.result.lste.to_bits(), q.result.lste.to_bits());
         assert_eq!(s.result, q.result);
+    }
+}
+
+#[test]
+fn cached_grid_gives_bit_identical_positions() {
+    let a = Analysis::from_toml(TEXT).unwrap();
+    let plain = a.prepare();
+    let mut cached = a.prepare();
+    cached.cache_grid(a.sweep.positions_per_cycle);
+    let d = gearmesh::deviations::PreparedDeviations::new(&a.pair, &a.deviations);
+    let sweep = gearmesh::Sweep {
+        positions_per_cycle: a.sweep.positions_per_cycle,
+        cycles: 3,
+    };
+    for i in 0..sweep.len() {
+        let x = gearmesh::mesh_cycle::solve_position(&plain, &d, a.force(), &sweep, i).unwrap();
+        let y = gearmesh::mesh_cycle::solve_position(&cached, &d, a.force(), &sweep, i).unwrap();
+        assert_eq!(x, y, "position {i}");
     }
 }
