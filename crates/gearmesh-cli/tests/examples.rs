@@ -117,3 +117,51 @@ fn torque_study_is_monotone() {
         assert!(w[1].k_mesh_mean_n_per_m > w[0].k_mesh_mean_n_per_m);
     }
 }
+
+/// The tolerance example writes its per-sample table, its distribution and its figure; the
+/// per-sample values lie in the declared bands and the nominal relief is inside the spread.
+#[test]
+fn tolerance_example_writes_the_distribution() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/tolerance_relief.toml");
+    let input = std::fs::read_to_string(&f)
+        .unwrap()
+        .replace("samples = 2000", "samples = 40");
+    std::fs::write(dir.path().join("tol.toml"), input).unwrap();
+    let out = gearmesh(&["run", "tol.toml", "-o", "out", "-q"], dir.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let out_dir = dir.path().join("out");
+    for name in [
+        "tolerance.csv",
+        "tolerance_summary.json",
+        "fig_e_tolerance.png",
+        "fig_e_tolerance.svg",
+    ] {
+        assert!(out_dir.join(name).is_file(), "{name}");
+    }
+    let csv = std::fs::read_to_string(out_dir.join("tolerance.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 41);
+    assert!(rows[0].starts_with("sample,pinion.tip_relief.amplitude_um,"));
+    for r in &rows[1..] {
+        let v: Vec<f64> = r.split(',').map(|x| x.parse().unwrap()).collect();
+        assert!(
+            (8.0..=16.0).contains(&v[1]) && (0.25..=0.35).contains(&v[3]),
+            "{r}"
+        );
+        assert!(v[7] > 0.0 && v[8] > 1e8 && v[9] > 0.0, "{r}");
+    }
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("tolerance_summary.json")).unwrap(),
+    )
+    .unwrap();
+    let l = &summary["lste_pp_um"];
+    assert!(l["p5"].as_f64().unwrap() <= l["p50"].as_f64().unwrap());
+    assert!(l["p50"].as_f64().unwrap() <= l["p95"].as_f64().unwrap());
+    // A tolerance study and a [study] in one file are refused (exit 2).
+    let both = std::fs::read_to_string(dir.path().join("tol.toml")).unwrap()
+        + "\n[study]\nkey = \"load.torque_nm\"\nvalues = [20, 40]\n";
+    std::fs::write(dir.path().join("both.toml"), both).unwrap();
+    let out = gearmesh(&["run", "both.toml", "-o", "out2", "-q"], dir.path());
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+}

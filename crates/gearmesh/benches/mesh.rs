@@ -111,7 +111,11 @@ fn tolerance(c: &mut Criterion) {
             ("pinion.tip_relief.amplitude_um", 8.0, 16.0),
             ("gear.tip_relief.amplitude_um", 8.0, 16.0),
             ("pinion.tip_relief.length_mm", 0.2, 0.4),
-            ("profile_error.harmonics[0].phase_rad", 0.0, std::f64::consts::TAU),
+            (
+                "profile_error.harmonics[0].phase_rad",
+                0.0,
+                std::f64::consts::TAU,
+            ),
         ]
         .map(|(p, low, high)| gearmesh::tolerance::VarySpec {
             parameter: p.into(),
