@@ -241,8 +241,11 @@ impl GearPair {
         let spec = config::spec(config::source(config)?)?;
         let analysis = config::analysis(&spec)?;
         let (prepared, deviations) = py.detach(|| {
+            // The warm path re-solves the same grid: cache its geometry once.
+            let mut prepared = analysis.prepare();
+            prepared.cache_grid(analysis.sweep.positions_per_cycle);
             (
-                analysis.prepare(),
+                prepared,
                 PreparedDeviations::new(&analysis.pair, &analysis.deviations),
             )
         });
