@@ -35,36 +35,9 @@ pyo3::create_exception!(
 /// Version of the binding (the workspace version of the engine and CLI).
 const VERSION: &str = env!("CARGO_PKG_VERSION");
 
-/// The geometry block of the CLI's `summary.json` (mm, degrees): the same keys and values as
-/// `gearmesh-cli`'s `export::geometry_json`.
+/// The geometry block, as the CLI's summary.json writes it ([`gearmesh::geometry::PairReport`]).
 fn geometry_json(prepared: &PreparedPair) -> serde_json::Value {
-    let p = prepared.pair();
-    let gear = |g: &gearmesh::geometry::Gear| {
-        serde_json::json!({
-            "teeth": g.teeth,
-            "pitch_radius_mm": g.pitch_radius * 1e3,
-            "base_radius_mm": g.base_radius * 1e3,
-            "tip_radius_mm": g.tip_radius * 1e3,
-            "root_radius_mm": g.root_radius * 1e3,
-            "bore_radius_mm": g.bore_radius * 1e3,
-            "half_tooth_angle_base_rad": g.alpha2,
-            "root_half_angle_rad": g.theta_f,
-            "root_thickness_mm": g.root_thickness * 1e3,
-            "hf": g.hf(),
-            "root_below_base_circle": g.root_radius < g.base_radius,
-        })
-    };
-    serde_json::json!({
-        "center_distance_mm": p.center_distance * 1e3,
-        "working_pressure_angle_deg": p.working_pressure_angle.to_degrees(),
-        "n1n2_mm": p.n1n2 * 1e3,
-        "s_a_mm": p.s_a * 1e3,
-        "s_e_mm": p.s_e * 1e3,
-        "base_pitch_mm": p.base_pitch * 1e3,
-        "contact_ratio": p.contact_ratio,
-        "pinion": gear(&p.pinion),
-        "gear": gear(&p.gear),
-    })
+    serde_json::to_value(gearmesh::geometry::PairReport::from(prepared.pair())).unwrap_or_default()
 }
 
 /// The CLI's `summary.json` content: the engine's `Summary` plus torque, force, positions,

@@ -121,7 +121,9 @@ pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputPr
     let mut problems = Vec::new();
     for k in table.keys() {
         if k != "key" && k != "values" {
-            let hint = if strsim(k, "values") <= strsim(k, "key") {
+            let hint = if gearmesh::keys::edit_distance(k, "values")
+                <= gearmesh::keys::edit_distance(k, "key")
+            {
                 "values"
             } else {
                 "key"
@@ -202,22 +204,6 @@ pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputPr
         (Some(key), Some(values)) if problems.is_empty() => Ok(Study { key, values }),
         _ => Err(problems),
     }
-}
-
-/// Levenshtein distance, for the study-table suggestion.
-fn strsim(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, &cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != cb))
-                .min(prev[j + 1] + 1)
-                .min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 /// True when `key` holds an integer in the input (teeth, positions): integer study values stay

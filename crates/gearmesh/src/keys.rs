@@ -68,7 +68,7 @@ pub fn known_keys() -> Vec<String> {
 }
 
 /// Levenshtein distance (for "did you mean").
-fn distance(a: &str, b: &str) -> usize {
+pub fn edit_distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
     let mut prev: Vec<usize> = (0..=b.len()).collect();
     for (i, ca) in a.chars().enumerate() {
@@ -98,7 +98,7 @@ pub fn nearest_key(key: &str) -> Option<String> {
     known
         .into_iter()
         .chain(tables)
-        .map(|k| (distance(key, &k), k))
+        .map(|k| (edit_distance(key, &k), k))
         .min_by_key(|(d, _)| *d)
         .map(|(_, k)| k)
 }

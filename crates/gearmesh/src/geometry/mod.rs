@@ -3,9 +3,11 @@
 //! Everything here is SI (m, rad) and derived once from the validated input.
 
 mod involute;
+mod report;
 mod tooth_form;
 
 pub use involute::{inv, inv_inverse};
+pub use report::{GearReport, PairReport};
 pub use tooth_form::{
     tooth_outline, GeneratedTooth, Point, RackProfile, ToothForm, ToothFormProblem, ToothOutline,
 };
