@@ -7,6 +7,16 @@
 //! key = "load.torque_nm"       # any dotted input key of `gearmesh::keys::KEYS`
 //! values = [20, 40, 80, 120]   # 1 to 16 values, each replacing that key in the file
 //! ```
+//! Several keys can be varied together, each variant writing its one value into every key (the
+//! tip relief of pinion and gear, say):
+//! ```toml
+//! [study]
+//! keys = ["pinion.tip_relief.amplitude_um", "gear.tip_relief.amplitude_um"]
+//! values = [0, 6, 12, 18]
+//! ```
+//! A study has either `key` or `keys`; with `keys`, [`Study::key`] (the name in the output
+//! files and figure legends) is the keys joined by `+`.
+//!
 //! Each value is written into the parsed TOML table at `key` (creating the tables on the way,
 //! e.g. `[pinion.tip_relief]`) before the table is deserialised and validated, so a study value
 //! is checked exactly as if it had been written in the file.
@@ -22,11 +32,13 @@ use crate::Failure;
 /// Most variants one study may have (figures stay readable, colours stay distinct).
 pub const MAX_VARIANTS: usize = 16;
 
-/// The `[study]` table: one key and its values.
+/// The `[study]` table: the key (or keys varied together) and its values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Study {
-    /// Dotted input key, e.g. `load.torque_nm`.
+    /// Dotted input key, e.g. `load.torque_nm`; with `keys`, the keys joined by `+`.
     pub key: String,
+    /// Every key a value is written into (one with `key`, several with `keys`).
+    pub keys: Vec<String>,
     /// The values, in order.
     pub values: Vec<toml::Value>,
 }
@@ -120,7 +132,7 @@ fn locate(text: &str, key: &str) -> Option<(usize, usize)> {
 pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputProblem>> {
     let mut problems = Vec::new();
     for k in table.keys() {
-        if k != "key" && k != "values" {
+        if k != "key" && k != "keys" && k != "values" {
             let hint = if strsim(k, "values") <= strsim(k, "key") {
                 "values"
             } else {
@@ -129,40 +141,81 @@ pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputPr
             problems.push(problem(
                 &format!("study.{k}"),
                 String::new(),
-                format!("unknown key (did you mean `study.{hint}`?); a study has exactly `key` and `values`"),
+                format!("unknown key (did you mean `study.{hint}`?); a study has `key` (or `keys`) and `values`"),
                 text,
             ));
         }
     }
     let known = gearmesh::keys::known_keys();
-    let key = match table.get("key") {
-        None => {
-            problems.push(problem(
-                "study.key",
-                String::new(),
-                "is required (the dotted input key to vary, e.g. \"load.torque_nm\")".into(),
-                text,
-            ));
-            None
-        }
-        Some(toml::Value::String(k)) if known.iter().any(|kk| kk == k) => Some(k.clone()),
-        Some(toml::Value::String(k)) => {
+    let check_key = |name: &str, v: &toml::Value, problems: &mut Vec<InputProblem>| match v {
+        toml::Value::String(k) if known.iter().any(|kk| kk == k) => Some(k.clone()),
+        toml::Value::String(k) => {
             let hint = gearmesh::keys::nearest_key(k)
                 .map(|n| format!(" (did you mean `{n}`?)"))
                 .unwrap_or_default();
             problems.push(problem(
-                "study.key",
+                name,
                 format!("{k:?}"),
                 format!("is not a known input key{hint}; see `gearmesh example` for every key"),
                 text,
             ));
             None
         }
-        Some(v) => {
+        v => {
             problems.push(problem(
-                "study.key",
+                name,
                 value_text(v),
                 "must be a string naming a dotted input key, e.g. \"load.torque_nm\"".into(),
+                text,
+            ));
+            None
+        }
+    };
+    let keys: Option<Vec<String>> = match (table.get("key"), table.get("keys")) {
+        (None, None) => {
+            problems.push(problem(
+                "study.key",
+                String::new(),
+                "is required (the dotted input key to vary, e.g. \"load.torque_nm\", or `keys = [...]` for several keys varied together)".into(),
+                text,
+            ));
+            None
+        }
+        (Some(_), Some(_)) => {
+            problems.push(problem(
+                "study.keys",
+                String::new(),
+                "cannot be given together with `study.key`: use one of them".into(),
+                text,
+            ));
+            None
+        }
+        (Some(v), None) => check_key("study.key", v, &mut problems).map(|k| vec![k]),
+        (None, Some(toml::Value::Array(a))) if !a.is_empty() => {
+            let ks: Vec<Option<String>> = a
+                .iter()
+                .enumerate()
+                .map(|(i, v)| check_key(&format!("study.keys[{i}]"), v, &mut problems))
+                .collect();
+            let ks: Option<Vec<String>> = ks.into_iter().collect();
+            match ks {
+                Some(ks) if (1..ks.len()).any(|i| ks[..i].contains(&ks[i])) => {
+                    problems.push(problem(
+                        "study.keys",
+                        format!("{ks:?}"),
+                        "names a key twice".into(),
+                        text,
+                    ));
+                    None
+                }
+                ks => ks,
+            }
+        }
+        (None, Some(v)) => {
+            problems.push(problem(
+                "study.keys",
+                value_text(v),
+                "must be a non-empty list of dotted input keys, e.g. [\"pinion.tip_relief.amplitude_um\", \"gear.tip_relief.amplitude_um\"]".into(),
                 text,
             ));
             None
@@ -198,8 +251,12 @@ pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputPr
             None
         }
     };
-    match (key, values) {
-        (Some(key), Some(values)) if problems.is_empty() => Ok(Study { key, values }),
+    match (keys, values) {
+        (Some(keys), Some(values)) if problems.is_empty() => Ok(Study {
+            key: keys.join("+"),
+            keys,
+            values,
+        }),
         _ => Err(problems),
     }
 }
@@ -253,15 +310,17 @@ pub fn set_path(table: &mut toml::Table, key: &str, value: toml::Value) -> Resul
     Ok(())
 }
 
-/// The input of one study variant: `base` with `key = value` applied.
-pub fn apply(base: &toml::Table, key: &str, value: &toml::Value) -> Result<InputSpec, String> {
+/// The input of one study variant: `base` with `key = value` applied for every key of `keys`.
+pub fn apply(base: &toml::Table, keys: &[String], value: &toml::Value) -> Result<InputSpec, String> {
     let mut table = base.clone();
     table.remove("study");
-    let value = match value {
-        toml::Value::Integer(i) if !is_integer_key(key) => toml::Value::Float(*i as f64),
-        v => v.clone(),
-    };
-    set_path(&mut table, key, value)?;
+    for key in keys {
+        let value = match value {
+            toml::Value::Integer(i) if !is_integer_key(key) => toml::Value::Float(*i as f64),
+            v => v.clone(),
+        };
+        set_path(&mut table, key, value)?;
+    }
     toml::Value::Table(table)
         .try_into::<InputSpec>()
         .map_err(|e| e.message().trim().to_string())
@@ -291,7 +350,7 @@ pub fn load_text(text: &str) -> Result<Loaded, InputError> {
     let mut per_variant: Vec<Vec<InputProblem>> = Vec::new();
     let mut variants = Vec::new();
     for (i, value) in study.values.iter().enumerate() {
-        let result = apply(&table, &study.key, value)
+        let result = apply(&table, &study.keys, value)
             .map_err(|message| {
                 vec![problem(
                     &format!("study.values[{i}]"),
@@ -390,6 +449,41 @@ mod tests {
                 .contains("study variant 2: load.torque_nm = -5"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn keys_vary_together() {
+        let text = format!("{BASE}[pinion.tip_relief]\nlength_mm = 0.3\n[gear.tip_relief]\nlength_mm = 0.3\n[study]\nkeys = [\"pinion.tip_relief.amplitude_um\", \"gear.tip_relief.amplitude_um\"]\nvalues = [0, 12]\n");
+        let l = load_text(&text).unwrap();
+        let st = l.study.as_ref().unwrap();
+        assert_eq!(
+            st.key,
+            "pinion.tip_relief.amplitude_um+gear.tip_relief.amplitude_um"
+        );
+        assert_eq!(l.variants.len(), 2);
+        let d = &l.variants[1].analysis.deviations;
+        assert!((d.pinion_relief.unwrap().amplitude - 12e-6).abs() < 1e-18);
+        assert!((d.gear_relief.unwrap().amplitude - 12e-6).abs() < 1e-18);
+        let d0 = &l.variants[0].analysis.deviations;
+        assert!(d0.pinion_relief.map_or(0.0, |r| r.amplitude) == 0.0);
+        assert!(d0.gear_relief.map_or(0.0, |r| r.amplitude) == 0.0);
+    }
+
+    #[test]
+    fn keys_problems_are_reported() {
+        let both = format!("{BASE}[study]\nkey = \"load.torque_nm\"\nkeys = [\"load.torque_nm\"]\nvalues = [20]\n");
+        let e = load_text(&both).unwrap_err().to_string();
+        assert!(e.contains("cannot be given together"), "{e}");
+        let bad = format!("{BASE}[study]\nkeys = [\"load.torque_nm\", \"gear.teth\"]\nvalues = [20]\n");
+        let e = load_text(&bad).unwrap_err().to_string();
+        assert!(e.contains("study.keys[1]"), "{e}");
+        assert!(e.contains("did you mean `gear.teeth`?"), "{e}");
+        let twice = format!("{BASE}[study]\nkeys = [\"load.torque_nm\", \"load.torque_nm\"]\nvalues = [20]\n");
+        let e = load_text(&twice).unwrap_err().to_string();
+        assert!(e.contains("names a key twice"), "{e}");
+        let empty = format!("{BASE}[study]\nkeys = []\nvalues = [20]\n");
+        let e = load_text(&empty).unwrap_err().to_string();
+        assert!(e.contains("non-empty list"), "{e}");
     }
 
     #[test]
