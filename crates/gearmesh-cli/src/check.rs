@@ -75,6 +75,7 @@ pub fn report_json(loaded: &Loaded) -> serde_json::Value {
                 "mesh_force_n": a.force(),
                 "positions": a.sweep.len(),
                 "settings": a.settings,
+                "iso6336_method_b": gearmesh::iso6336::method_b(&a.pair, a.torque),
                 "warnings": prepared.warnings(),
             })
         })
@@ -187,6 +188,20 @@ fn variant_text(s: &mut String, v: &Variant) {
         a.sweep.cycles,
         a.sweep.len(),
         p.mesh_cycle_angle().to_degrees() / a.sweep.positions_per_cycle as f64
+    );
+    let iso = gearmesh::iso6336::method_b(&a.pair, a.torque);
+    let _ = writeln!(
+        s,
+        "  ISO 6336-1 method B: c′ = {:.2} N/(mm·µm) ({:.3e} N/m), c_γα = {:.2} N/(mm·µm) ({:.3e} N/m) (C_M = {}, C_R = {}, C_B = {:.4}, E/E_st = {:.4}, low-load factor {:.4}; solid discs)",
+        iso.c_single,
+        iso.c_single_n_per_m,
+        iso.c_mesh,
+        iso.c_mesh_n_per_m,
+        iso.c_m,
+        iso.c_r,
+        iso.c_b,
+        iso.material_ratio,
+        iso.low_load_factor
     );
     let prepared = a.prepare();
     if prepared.warnings().is_empty() {

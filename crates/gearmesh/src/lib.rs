@@ -31,6 +31,7 @@
 
 pub mod deviations;
 pub mod geometry;
+pub mod iso6336;
 pub mod keys;
 pub mod mesh_cycle;
 pub mod model;
