@@ -116,12 +116,18 @@ fn main() -> anyhow::Result<()> {
     let iso40 = gearmesh::iso6336::method_b(&pair, 40.0);
 
     writeln!(w, "## Summary: the paper's statements beside ours\n")?;
-    writeln!(w, "| quantity | paper | gearmesh | verdict | CI test tolerance |\n|---|---|---|---|---|")?;
+    writeln!(
+        w,
+        "| quantity | paper | gearmesh | verdict | CI test tolerance |\n|---|---|---|---|---|"
+    )?;
     writeln!(w, "| double-tooth K_mesh overestimated without coupling (Fig. 12; max K_mesh, no relief) | ≈ 43.9 % | {:.1} % (mean over the double-tooth zone {:.1} %; with relief: max {:.1} %, mean {:.1} %) | agrees (r_int = 4 mm) | 43.9 ± 3 points (max, no relief) |", ce4.max_pct, ce4.multi_mean_pct, ce4.relief_max_pct, ce4.relief_multi_mean_pct)?;
     writeln!(w, "| mean K_mesh overestimated by linear contact at 120 N·m (Fig. 11, Cn = 0.6, Ln = 0.5) | ≈ 12 % | {lin120:.1} % (no relief: {lin120_nr:.1} %) | lower at r_int = 4 mm; 12.7 % at r_int = 8 mm (§Open points) | 8.1 ± 1 % |")?;
     writeln!(w, "| same at 20 N·m | ≈ 16 % | {lin20:.1} % (no relief: {lin20_nr:.1} %) | lower at r_int = 4 mm; 17.9 % at r_int = 8 mm; the rise at low load agrees | 11.7 ± 1 %, and larger than at 120 N·m |")?;
     let mf = |r: &Vec<runner_alias::VR>| -> String {
-        r.iter().map(|v| format!("{:.3}", v.summary.multi_contact_fraction)).collect::<Vec<_>>().join(" → ")
+        r.iter()
+            .map(|v| format!("{:.3}", v.summary.multi_contact_fraction))
+            .collect::<Vec<_>>()
+            .join(" → ")
     };
     writeln!(w, "| double-tooth zone vs Cn = 0, 0.3, 0.6, 0.9 (fraction of the cycle, Fig. 8) | shrinks as Cn grows | {} | agrees (unchanged at Cn = 0.3: 6 µm is less than the deflection, the relieved tips still touch at entry and exit) | non-increasing, smaller at 0.9 than at 0 |", mf(f8))?;
     writeln!(w, "| double-tooth zone vs T0 = 20, 40, 80, 120 N·m (Fig. 10) | widens with load | {} | agrees (at 80 N·m the whole theoretical double-tooth zone, ε − 1 = 0.714, is loaded) | non-decreasing, larger at 120 than at 20 |", mf(f10))?;
@@ -137,8 +143,24 @@ fn main() -> anyhow::Result<()> {
     writeln!(w, "| T0 (N·m) | F_t/b (N/mm) | low-load factor | ISO c′ (N/m) | ISO c_γα (N/m) | gearmesh mean K_mesh, r_int = 4 mm, no relief (N/m) | single-tooth | double-tooth |\n|---|---|---|---|---|---|---|---|")?;
     for t in [20.0, 40.0, 80.0, 120.0] {
         let iso = gearmesh::iso6336::method_b(&pair, t);
-        let r = run("fig12_method3_xie_2018", &[("load.torque_nm", f(t))], true, None).remove(0);
-        writeln!(w, "| {t} | {:.1} | {:.4} | {} | {} | {} | {} | {} |", iso.line_load_n_per_mm, iso.low_load_factor, e8(iso.c_single_n_per_m), e8(iso.c_mesh_n_per_m), e8(r.summary.k_mesh_mean_n_per_m), e8(r.summary.k_mesh_single_mean_n_per_m.unwrap_or(0.0)), e8(r.summary.k_mesh_multi_mean_n_per_m.unwrap_or(0.0)))?;
+        let r = run(
+            "fig12_method3_xie_2018",
+            &[("load.torque_nm", f(t))],
+            true,
+            None,
+        )
+        .remove(0);
+        writeln!(
+            w,
+            "| {t} | {:.1} | {:.4} | {} | {} | {} | {} | {} |",
+            iso.line_load_n_per_mm,
+            iso.low_load_factor,
+            e8(iso.c_single_n_per_m),
+            e8(iso.c_mesh_n_per_m),
+            e8(r.summary.k_mesh_mean_n_per_m),
+            e8(r.summary.k_mesh_single_mean_n_per_m.unwrap_or(0.0)),
+            e8(r.summary.k_mesh_multi_mean_n_per_m.unwrap_or(0.0))
+        )?;
     }
     writeln!(w, "\nISO's c_γα is a mean mesh stiffness for a typical solid gear; gearmesh's mean K_mesh is lower because it includes the flexibility of the gear body down to the bore (fillet foundation and coupling with r_int = 4 mm) and the paper's tooth, whose straight root is more compliant than the real trochoidal fillet (MODEL.md §12). ISO's c′ (the single-pair stiffness, measured at its maximum) is to be compared with the single-tooth values.\n")?;
 
@@ -153,7 +175,22 @@ fn main() -> anyhow::Result<()> {
         writeln!(w, "| {title} | mean K_mesh (N/m) | single-tooth mean | double-tooth mean | max K_mesh | double-tooth fraction | LSTE p-p (µm) | NSTE p-p (µm) |\n|---|---|---|---|---|---|---|---|")?;
         for v in r {
             let s = &v.summary;
-            writeln!(w, "| {} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} |", if v.value.is_empty() { "—".into() } else { v.value.clone() }, e8(s.k_mesh_mean_n_per_m), e8(s.k_mesh_single_mean_n_per_m.unwrap_or(0.0)), e8(s.k_mesh_multi_mean_n_per_m.unwrap_or(0.0)), e8(s.k_mesh_max_n_per_m), s.multi_contact_fraction, s.lste_pp_um, s.nste_pp_um)?;
+            writeln!(
+                w,
+                "| {} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} |",
+                if v.value.is_empty() {
+                    "—".into()
+                } else {
+                    v.value.clone()
+                },
+                e8(s.k_mesh_mean_n_per_m),
+                e8(s.k_mesh_single_mean_n_per_m.unwrap_or(0.0)),
+                e8(s.k_mesh_multi_mean_n_per_m.unwrap_or(0.0)),
+                e8(s.k_mesh_max_n_per_m),
+                s.multi_contact_fraction,
+                s.lste_pp_um,
+                s.nste_pp_um
+            )?;
         }
         writeln!(w)
     };
@@ -170,19 +207,46 @@ fn main() -> anyhow::Result<()> {
     table(w, "La (mm)", res("fig09_relief_length"))?;
     let scans: Vec<(&str, Vec<(f64, f64)>)> = vec![
         ("radial", scan_radial.clone()),
-        ("line_of_action", relief_length_scan(&ln_grid("line_of_action", 0.05), "line_of_action", &[], None)),
-        ("profile_arc", relief_length_scan(&ln_grid("profile_arc", 0.05), "profile_arc", &[], None)),
+        (
+            "line_of_action",
+            relief_length_scan(
+                &ln_grid("line_of_action", 0.05),
+                "line_of_action",
+                &[],
+                None,
+            ),
+        ),
+        (
+            "profile_arc",
+            relief_length_scan(&ln_grid("profile_arc", 0.05), "profile_arc", &[], None),
+        ),
     ];
     writeln!(w, "LSTE peak-to-peak (µm) against Ln for the three readings of where La is measured (MODEL.md §7, open point of §11):\n")?;
-    writeln!(w, "| Ln | {} |\n|---|---|---|---|", scans.iter().map(|s| s.0).collect::<Vec<_>>().join(" | "))?;
+    writeln!(
+        w,
+        "| Ln | {} |\n|---|---|---|---|",
+        scans.iter().map(|s| s.0).collect::<Vec<_>>().join(" | ")
+    )?;
     let longest = scans.iter().map(|s| s.1.len()).max().unwrap_or(0);
     for i in (1..longest).step_by(2) {
         let l = (i + 1) as f64 * 0.05;
-        let cells: Vec<String> = scans.iter().map(|s| s.1.get(i).map_or("—".into(), |p| format!("{:.3}", p.1))).collect();
+        let cells: Vec<String> = scans
+            .iter()
+            .map(|s| s.1.get(i).map_or("—".into(), |p| format!("{:.3}", p.1)))
+            .collect();
         writeln!(w, "| {l:.2} | {} |", cells.join(" | "))?;
     }
     let opts: Vec<(f64, f64)> = scans.iter().map(|s| scan_minimum(&s.1)).collect();
-    writeln!(w, "\nOptimum: {}.\n", scans.iter().zip(&opts).map(|(s, o)| format!("{} Ln ≈ {:.2} ({:.3} µm)", s.0, o.0, o.1)).collect::<Vec<_>>().join("; "))?;
+    writeln!(
+        w,
+        "\nOptimum: {}.\n",
+        scans
+            .iter()
+            .zip(&opts)
+            .map(|(s, o)| format!("{} Ln ≈ {:.2} ({:.3} µm)", s.0, o.0, o.1))
+            .collect::<Vec<_>>()
+            .join("; ")
+    )?;
     img(w, "fig09_relief_length", &FIGS[..2])?;
 
     writeln!(w, "## Fig. 10: torque T0 = 20, 40, 80, 120 N·m (Cn = 0.6, Ln = 0.5)\n\nFile `fig10_torque.toml`. Paper: the double-tooth zone widens with load, the LSTE and its fluctuation grow, and both single- and double-tooth K_mesh rise (nonlinear contact). gearmesh agrees on all three (table).\n")?;
@@ -197,8 +261,25 @@ fn main() -> anyhow::Result<()> {
     writeln!(w, "| method | mean K_mesh (N/m) | max K_mesh | double-tooth mean | double-tooth fraction | K order 40 | order 80 | order 120 | order 160 | order 200 |\n|---|---|---|---|---|---|---|---|---|---|")?;
     for m in METHODS {
         let s = &res(m)[0].summary;
-        let ord = |o: u32| s.k_mesh_orders.iter().find(|a| a.order == o).map_or("—".into(), |a| e8(a.amplitude));
-        writeln!(w, "| {m} | {} | {} | {} | {:.3} | {} | {} | {} | {} | {} |", e8(s.k_mesh_mean_n_per_m), e8(s.k_mesh_max_n_per_m), e8(s.k_mesh_multi_mean_n_per_m.unwrap_or(0.0)), s.multi_contact_fraction, ord(40), ord(80), ord(120), ord(160), ord(200))?;
+        let ord = |o: u32| {
+            s.k_mesh_orders
+                .iter()
+                .find(|a| a.order == o)
+                .map_or("—".into(), |a| e8(a.amplitude))
+        };
+        writeln!(
+            w,
+            "| {m} | {} | {} | {} | {:.3} | {} | {} | {} | {} | {} |",
+            e8(s.k_mesh_mean_n_per_m),
+            e8(s.k_mesh_max_n_per_m),
+            e8(s.k_mesh_multi_mean_n_per_m.unwrap_or(0.0)),
+            s.multi_contact_fraction,
+            ord(40),
+            ord(80),
+            ord(120),
+            ord(160),
+            ord(200)
+        )?;
     }
     writeln!(w)?;
     for m in METHODS {
@@ -210,41 +291,77 @@ fn main() -> anyhow::Result<()> {
     img(w, "fig13_profile_error", &FIGS[..3])?;
 
     // Open points.
-    writeln!(w, "## Open points of MODEL.md §11, quantified by re-running with the other reading\n")?;
+    writeln!(
+        w,
+        "## Open points of MODEL.md §11, quantified by re-running with the other reading\n"
+    )?;
     writeln!(w, "### r_int of Figs. 8–13 (not stated by the paper)\n")?;
-    writeln!(w, "One paper statement pins r_int, the other does not agree with it:\n")?;
+    writeln!(
+        w,
+        "One paper statement pins r_int, the other does not agree with it:\n"
+    )?;
     writeln!(w, "| r_int (mm) | coupling overestimation, max (no relief / relief) | double-tooth mean (no relief / relief) | linear vs nonlinear at 120 / 20 N·m | optimum Ln (radial) | double-tooth fraction, Cn = 0.6 |\n|---|---|---|---|---|---|")?;
     let coarse: Vec<f64> = ln_grid("radial", 0.1);
     for r in [4.0, 6.0, 8.0] {
-        let e: Vec<Edit> = vec![("pinion.bore_radius_mm", f(r)), ("gear.bore_radius_mm", f(r))];
+        let e: Vec<Edit> = vec![
+            ("pinion.bore_radius_mm", f(r)),
+            ("gear.bore_radius_mm", f(r)),
+        ];
         let ce = coupling_effect(&e, None);
         let l120 = linear_over_nonlinear(120.0, &e, None);
         let l20 = linear_over_nonlinear(20.0, &e, None);
         let opt = scan_minimum(&relief_length_scan(&coarse, "radial", &e, None));
-        let mfr = run("fig12_method4_chen_2020", &e, true, None)[0].summary.multi_contact_fraction;
+        let mfr = run("fig12_method4_chen_2020", &e, true, None)[0]
+            .summary
+            .multi_contact_fraction;
         writeln!(w, "| {r} | {:.1} % / {:.1} % | {:.1} % / {:.1} % | {l120:.1} % / {l20:.1} % | {:.2} | {mfr:.3} |", ce.max_pct, ce.relief_max_pct, ce.multi_mean_pct, ce.relief_multi_mean_pct, opt.0)?;
     }
     writeln!(w, "\nOnly r_int = 4 mm brings the coupling effect near the paper's 43.9 % (the paper's own remark, MODEL.md §10); this is why the examples use it. The linear-contact effect would instead favour 6–8 mm. The optimum Ln (scan step 0.1) and the double-tooth zone do not depend on r_int.\n")?;
 
-    writeln!(w, "### coupling_side: `opposite` (default) vs `loaded_flank`\n")?;
+    writeln!(
+        w,
+        "### coupling_side: `opposite` (default) vs `loaded_flank`\n"
+    )?;
     writeln!(w, "| reading | coupling overestimation, max (no relief / relief) | method 3 mean K_mesh (N/m) | method 4 mean K_mesh | method 4 LSTE p-p (µm) |\n|---|---|---|---|---|")?;
     for side in ["opposite", "loaded_flank"] {
         let e: Vec<Edit> = vec![("model.coupling_side", s(side))];
         let ce = coupling_effect(&e, None);
-        let m3 = run("fig12_method3_xie_2018", &e, true, None).remove(0).summary;
-        let m4 = run("fig12_method4_chen_2020", &e, true, None).remove(0).summary;
-        writeln!(w, "| {side} | {:.1} % / {:.1} % | {} | {} | {:.3} |", ce.max_pct, ce.relief_max_pct, e8(m3.k_mesh_mean_n_per_m), e8(m4.k_mesh_mean_n_per_m), m4.lste_pp_um)?;
+        let m3 = run("fig12_method3_xie_2018", &e, true, None)
+            .remove(0)
+            .summary;
+        let m4 = run("fig12_method4_chen_2020", &e, true, None)
+            .remove(0)
+            .summary;
+        writeln!(
+            w,
+            "| {side} | {:.1} % / {:.1} % | {} | {} | {:.3} |",
+            ce.max_pct,
+            ce.relief_max_pct,
+            e8(m3.k_mesh_mean_n_per_m),
+            e8(m4.k_mesh_mean_n_per_m),
+            m4.lste_pp_um
+        )?;
     }
     writeln!(w, "\nFor equal gears the two readings differ little (MODEL.md §5 expects ≈ 0.2 % on K_mesh); the conclusions above do not depend on it.\n")?;
 
     writeln!(w, "### Where La is measured: `radial` (default) vs `line_of_action` vs `profile_arc`\n\nSee the Fig. 9 scan above: optimum {}. The existence of an optimum does not depend on the reading; its location does.\n", scans.iter().zip(&opts).map(|(s, o)| format!("{} Ln ≈ {:.2}", s.0, o.0)).collect::<Vec<_>>().join(", "))?;
 
-    writeln!(w, "### T1/U1 C-cell: −61.51 / 60.86 (used) vs −615.1 / 608.6\n")?;
+    writeln!(
+        w,
+        "### T1/U1 C-cell: −61.51 / 60.86 (used) vs −615.1 / 608.6\n"
+    )?;
     writeln!(w, "The engine's tables are not changed; the coupling compliance 1/K_f21 (Eq. 8) is evaluated here with the public coefficient functions at the MODEL.md §11 check point (Xie's tooth 1 at α1 = 0.1752153261, tooth 2 one base pitch further at α1 = 0.3322949588) with both readings of the cell:\n")?;
     writeln!(w, "| r_int (mm) | 1/K_f21 with −61.51/60.86 (m/N) | with −615.1/608.6 (m/N) | change | T1, U1 (used) | T1, U1 (other) |\n|---|---|---|---|---|---|")?;
     for r in [4.0, 6.0, 8.0] {
-        let e: Vec<Edit> = vec![("pinion.bore_radius_mm", f(r)), ("gear.bore_radius_mm", f(r))];
-        let g = load_with("fig12_method3_xie_2018", &e, true, None).variants[0].analysis.pair.pinion.clone();
+        let e: Vec<Edit> = vec![
+            ("pinion.bore_radius_mm", f(r)),
+            ("gear.bore_radius_mm", f(r)),
+        ];
+        let g = load_with("fig12_method3_xie_2018", &e, true, None).variants[0]
+            .analysis
+            .pair
+            .pinion
+            .clone();
         let mut other = fits::TABLE_A2;
         other[6][2] = -615.1;
         other[7][2] = 608.6;
@@ -252,11 +369,24 @@ fn main() -> anyhow::Result<()> {
         let alt = CouplingRow::evaluate(&other, g.hf(), g.theta_f);
         let x_r = g.root_radius * g.theta_f.cos();
         let s_f = 2.0 * g.root_radius * g.theta_f.sin();
-        let tooth = |a: f64| ToothLoad { alpha: a, u: g.base_radius / a.cos() - x_r };
+        let tooth = |a: f64| ToothLoad {
+            alpha: a,
+            u: g.base_radius / a.cos() - x_r,
+        };
         let (t1, t2) = (tooth(0.1752153261), tooth(0.3322949588));
         let c_used = eq8_displacement_at_2(&used, t1, t2, s_f, g.youngs_modulus, pair.face_width);
         let c_alt = eq8_displacement_at_2(&alt, t1, t2, s_f, g.youngs_modulus, pair.face_width);
-        writeln!(w, "| {r} | {} | {} | {:+.1} % | {:.4}, {:.4} | {:.4}, {:.4} |", e8(c_used), e8(c_alt), pct(c_alt, c_used), used.values[6], used.values[7], alt.values[6], alt.values[7])?;
+        writeln!(
+            w,
+            "| {r} | {} | {} | {:+.1} % | {:.4}, {:.4} | {:.4}, {:.4} |",
+            e8(c_used),
+            e8(c_alt),
+            pct(c_alt, c_used),
+            used.values[6],
+            used.values[7],
+            alt.values[6],
+            alt.values[7]
+        )?;
     }
     writeln!(w, "\n(Check: at r_int = 6 mm the first column is MODEL.md §11's 8.22800831e−10 m/N.) The other reading changes the large, nearly cancelling T and U terms by a factor of ~10 at θf ≈ 0.054 and moves the coupling by the amount shown; MODEL.md §5 records that finite elements confirm the used reading within 1–3.5 %.\n")?;
 

@@ -311,7 +311,11 @@ pub fn set_path(table: &mut toml::Table, key: &str, value: toml::Value) -> Resul
 }
 
 /// The input of one study variant: `base` with `key = value` applied for every key of `keys`.
-pub fn apply(base: &toml::Table, keys: &[String], value: &toml::Value) -> Result<InputSpec, String> {
+pub fn apply(
+    base: &toml::Table,
+    keys: &[String],
+    value: &toml::Value,
+) -> Result<InputSpec, String> {
     let mut table = base.clone();
     table.remove("study");
     for key in keys {
@@ -471,14 +475,19 @@ mod tests {
 
     #[test]
     fn keys_problems_are_reported() {
-        let both = format!("{BASE}[study]\nkey = \"load.torque_nm\"\nkeys = [\"load.torque_nm\"]\nvalues = [20]\n");
+        let both = format!(
+            "{BASE}[study]\nkey = \"load.torque_nm\"\nkeys = [\"load.torque_nm\"]\nvalues = [20]\n"
+        );
         let e = load_text(&both).unwrap_err().to_string();
         assert!(e.contains("cannot be given together"), "{e}");
-        let bad = format!("{BASE}[study]\nkeys = [\"load.torque_nm\", \"gear.teth\"]\nvalues = [20]\n");
+        let bad =
+            format!("{BASE}[study]\nkeys = [\"load.torque_nm\", \"gear.teth\"]\nvalues = [20]\n");
         let e = load_text(&bad).unwrap_err().to_string();
         assert!(e.contains("study.keys[1]"), "{e}");
         assert!(e.contains("did you mean `gear.teeth`?"), "{e}");
-        let twice = format!("{BASE}[study]\nkeys = [\"load.torque_nm\", \"load.torque_nm\"]\nvalues = [20]\n");
+        let twice = format!(
+            "{BASE}[study]\nkeys = [\"load.torque_nm\", \"load.torque_nm\"]\nvalues = [20]\n"
+        );
         let e = load_text(&twice).unwrap_err().to_string();
         assert!(e.contains("names a key twice"), "{e}");
         let empty = format!("{BASE}[study]\nkeys = []\nvalues = [20]\n");

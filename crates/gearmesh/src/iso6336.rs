@@ -37,7 +37,12 @@ pub const LOW_LOAD_N_PER_MM: f64 = 100.0;
 /// Minimum tooth flexibility q′ (mm·µm/N), ISO 6336-1 Eq. 95 (external gears, z_n = z).
 pub fn flexibility_q(z1: f64, z2: f64, x1: f64, x2: f64) -> f64 {
     let c = Q_COEFFS;
-    c[0] + c[1] / z1 + c[2] / z2 + c[3] * x1 + c[4] * x1 / z1 + c[5] * x2 + c[6] * x2 / z2
+    c[0] + c[1] / z1
+        + c[2] / z2
+        + c[3] * x1
+        + c[4] * x1 / z1
+        + c[5] * x2
+        + c[6] * x2 / z2
         + c[7] * x1 * x1
         + c[8] * x2 * x2
 }
@@ -148,7 +153,10 @@ mod tests {
         let iso = method_b(&a.pair, 40.0);
         assert!((iso.q_min - 0.0575655).abs() < 1e-9, "{iso:?}");
         assert!((iso.c_b - 0.975).abs() < 1e-12);
-        assert_eq!(iso.low_load_factor, 1.0, "F_t/b = 100 N/mm exactly: no correction");
+        assert_eq!(
+            iso.low_load_factor, 1.0,
+            "F_t/b = 100 N/mm exactly: no correction"
+        );
         assert!((iso.c_single - 13.60240).abs() < 1e-4, "{iso:?}");
         assert!((iso.c_mesh - 20.88173).abs() < 1e-4, "{iso:?}");
         // The quoted rounded values, to their last digit.
