@@ -282,10 +282,19 @@ fn main() -> anyhow::Result<()> {
         )?;
     }
     let order = |m: &str, o: u32| {
-        res(m)[0].summary.k_mesh_orders.iter().find(|a| a.order == o).map_or(f64::NAN, |a| a.amplitude)
+        res(m)[0]
+            .summary
+            .k_mesh_orders
+            .iter()
+            .find(|a| a.order == o)
+            .map_or(f64::NAN, |a| a.amplitude)
     };
     let change = |a: &str, b: &str, orders: &[u32]| -> String {
-        orders.iter().map(|&o| format!("{o}: {:+.0} %", pct(order(b, o), order(a, o)))).collect::<Vec<_>>().join(", ")
+        orders
+            .iter()
+            .map(|&o| format!("{o}: {:+.0} %", pct(order(b, o), order(a, o))))
+            .collect::<Vec<_>>()
+            .join(", ")
     };
     writeln!(w, "\nCoupling (method 1 → 3) changes the K_mesh orders by {} — it reduces the low orders, as the paper says. Tip relief (method 1 → 2) changes them by {} — it reduces the higher orders and slightly raises order 40, again as the paper says. The 43.9 % compares the double-tooth plateaus; with relief (methods 2 vs 4) the maximum shows the same {:.1} %, while the mean over the double-tooth positions ({:.1} %) is lower because coupling also shrinks the double-tooth zone (fraction {:.3} → {:.3}), the second effect the paper names.\n", change(METHODS[0], METHODS[2], &[40, 80, 120, 160]), change(METHODS[0], METHODS[1], &[40, 80, 120, 160, 200]), ce4.relief_max_pct, ce4.relief_multi_mean_pct, res(METHODS[1])[0].summary.multi_contact_fraction, res(METHODS[3])[0].summary.multi_contact_fraction)?;
     for m in METHODS {

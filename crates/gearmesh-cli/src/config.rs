@@ -15,7 +15,8 @@
 //! values = [0, 6, 12, 18]
 //! ```
 //! A study has either `key` or `keys`; with `keys`, [`Study::key`] (the name in the output
-//! files and figure legends) is the keys joined by `+`.
+//! files and figure legends) is `pinion+gear.REST` when the keys are the same key of both gears,
+//! else the keys joined by `+` ([`study_name`]).
 //!
 //! Each value is written into the parsed TOML table at `key` (creating the tables on the way,
 //! e.g. `[pinion.tip_relief]`) before the table is deserialised and validated, so a study value
@@ -35,7 +36,7 @@ pub const MAX_VARIANTS: usize = 16;
 /// The `[study]` table: the key (or keys varied together) and its values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Study {
-    /// Dotted input key, e.g. `load.torque_nm`; with `keys`, the keys joined by `+`.
+    /// Dotted input key, e.g. `load.torque_nm`; with `keys`, [`study_name`] of them.
     pub key: String,
     /// Every key a value is written into (one with `key`, several with `keys`).
     pub keys: Vec<String>,
@@ -253,12 +254,29 @@ pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputPr
     };
     match (keys, values) {
         (Some(keys), Some(values)) if problems.is_empty() => Ok(Study {
-            key: keys.join("+"),
+            key: study_name(&keys),
             keys,
             values,
         }),
         _ => Err(problems),
     }
+}
+
+/// The name of a study of `keys`: the key itself; `pinion+gear.REST` for the same key of both
+/// gears; otherwise the keys joined by `+`.
+pub fn study_name(keys: &[String]) -> String {
+    if let [a, b] = keys {
+        let rest = |k: &str, g: &str| k.strip_prefix(g).map(str::to_string);
+        let same = rest(a, "pinion.")
+            .zip(rest(b, "gear."))
+            .or_else(|| rest(a, "gear.").zip(rest(b, "pinion.")));
+        if let Some((x, y)) = same {
+            if x == y {
+                return format!("pinion+gear.{x}");
+            }
+        }
+    }
+    keys.join("+")
 }
 
 /// Levenshtein distance, for the study-table suggestion.
@@ -460,9 +478,16 @@ mod tests {
         let text = format!("{BASE}[pinion.tip_relief]\nlength_mm = 0.3\n[gear.tip_relief]\nlength_mm = 0.3\n[study]\nkeys = [\"pinion.tip_relief.amplitude_um\", \"gear.tip_relief.amplitude_um\"]\nvalues = [0, 12]\n");
         let l = load_text(&text).unwrap();
         let st = l.study.as_ref().unwrap();
+        assert_eq!(st.key, "pinion+gear.tip_relief.amplitude_um");
+        let k = |v: &[&str]| study_name(&v.iter().map(|s| s.to_string()).collect::<Vec<_>>());
+        assert_eq!(k(&["load.torque_nm"]), "load.torque_nm");
         assert_eq!(
-            st.key,
-            "pinion.tip_relief.amplitude_um+gear.tip_relief.amplitude_um"
+            k(&["gear.bore_radius_mm", "pinion.bore_radius_mm"]),
+            "pinion+gear.bore_radius_mm"
+        );
+        assert_eq!(
+            k(&["pinion.bore_radius_mm", "gear.teeth"]),
+            "pinion.bore_radius_mm+gear.teeth"
         );
         assert_eq!(l.variants.len(), 2);
         let d = &l.variants[1].analysis.deviations;

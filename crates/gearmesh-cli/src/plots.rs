@@ -482,7 +482,7 @@ fn variant_label(set: &FigureSet, v: &VariantResult) -> String {
 fn short_key(k: &str) -> String {
     let parts: Vec<&str> = k.split('.').collect();
     match parts.as_slice() {
-        [g @ ("pinion" | "gear"), .., last] => format!("{g} {last}"),
+        [g @ ("pinion" | "gear" | "pinion+gear"), .., last] => format!("{g} {last}"),
         [.., last] => (*last).to_string(),
         [] => String::new(),
     }

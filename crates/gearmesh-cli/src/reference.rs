@@ -16,7 +16,7 @@ pub fn keys_markdown() -> String {
         ));
     }
     out.push_str("| `study.key` | none | the dotted key a parameter study varies, e.g. `\"load.torque_nm\"` |\n");
-    out.push_str("| `study.keys` | none | instead of `study.key`: several keys varied together, each variant writing its value into every one, e.g. `[\"pinion.tip_relief.amplitude_um\", \"gear.tip_relief.amplitude_um\"]` (named `key1+key2` in the outputs) |\n");
+    out.push_str("| `study.keys` | none | instead of `study.key`: several keys varied together, each variant writing its value into every one, e.g. `[\"pinion.tip_relief.amplitude_um\", \"gear.tip_relief.amplitude_um\"]` (named `pinion+gear.REST` in the outputs for the same key of both gears, else `key1+key2`) |\n");
     out.push_str(&format!(
         "| `study.values` | none | the values of the study, 1 to {} of them, each replacing `study.key` |\n",
         crate::config::MAX_VARIANTS
