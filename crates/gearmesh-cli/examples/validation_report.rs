@@ -162,6 +162,45 @@ fn main() -> anyhow::Result<()> {
             e8(r.summary.k_mesh_multi_mean_n_per_m.unwrap_or(0.0))
         )?;
     }
+    writeln!(
+        w,
+        "\nMoving the model toward ISO's assumptions (T0 = 40 N·m, no relief, coupling on):\n"
+    )?;
+    writeln!(w, "| case | mean K_mesh (N/m) | single-tooth mean | double-tooth mean | mean / ISO c_γα | single / ISO c′ |\n|---|---|---|---|---|---|")?;
+    let cases: Vec<(&str, Vec<Edit>)> = vec![
+        ("r_int = 4 mm, paper tooth (the examples)", vec![]),
+        (
+            "r_int = 8 mm, paper tooth",
+            vec![
+                ("pinion.bore_radius_mm", f(8.0)),
+                ("gear.bore_radius_mm", f(8.0)),
+            ],
+        ),
+        (
+            "r_int = 8 mm, generated tooth form, plane strain",
+            vec![
+                ("pinion.bore_radius_mm", f(8.0)),
+                ("gear.bore_radius_mm", f(8.0)),
+                ("model.tooth_form", s("generated")),
+                ("model.tooth_modulus", s("plane_strain")),
+            ],
+        ),
+    ];
+    for (name, e) in &cases {
+        let r = run("fig12_method3_xie_2018", e, true, None)
+            .remove(0)
+            .summary;
+        let single = r.k_mesh_single_mean_n_per_m.unwrap_or(0.0);
+        writeln!(
+            w,
+            "| {name} | {} | {} | {} | {:.2} | {:.2} |",
+            e8(r.k_mesh_mean_n_per_m),
+            e8(single),
+            e8(r.k_mesh_multi_mean_n_per_m.unwrap_or(0.0)),
+            r.k_mesh_mean_n_per_m / iso40.c_mesh_n_per_m,
+            single / iso40.c_single_n_per_m
+        )?;
+    }
     writeln!(w, "\nISO's c_γα is a mean mesh stiffness for a typical solid gear; gearmesh's mean K_mesh is lower because it includes the flexibility of the gear body down to the bore (fillet foundation and coupling with r_int = 4 mm) and the paper's tooth, whose straight root is more compliant than the real trochoidal fillet (MODEL.md §12). ISO's c′ (the single-pair stiffness, measured at its maximum) is to be compared with the single-tooth values.\n")?;
 
     // Per figure.
@@ -249,7 +288,7 @@ fn main() -> anyhow::Result<()> {
     )?;
     img(w, "fig09_relief_length", &FIGS[..2])?;
 
-    writeln!(w, "## Fig. 10: torque T0 = 20, 40, 80, 120 N·m (Cn = 0.6, Ln = 0.5)\n\nFile `fig10_torque.toml`. Paper: the double-tooth zone widens with load, the LSTE and its fluctuation grow, and both single- and double-tooth K_mesh rise (nonlinear contact). gearmesh agrees on all three (table).\n")?;
+    writeln!(w, "## Fig. 10: torque T0 = 20, 40, 80, 120 N·m (Cn = 0.6, Ln = 0.5)\n\nFile `fig10_torque.toml`. Paper: the double-tooth zone widens with load, the LSTE and its fluctuation grow, and both single- and double-tooth K_mesh rise (nonlinear contact). gearmesh agrees: the double-tooth fraction and the LSTE (mean and p-p) grow, the single-tooth mean and the maximum (double-tooth plateau) of K_mesh rise with T0 (table). The mean over the double-tooth positions is not monotonic (it averages over a zone that widens into the relieved, softer entry and exit), so it is not the measure to compare.\n")?;
     table(w, "T0 (N·m)", f10)?;
     img(w, "fig10_torque", &FIGS[..3])?;
 
