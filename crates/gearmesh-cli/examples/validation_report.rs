@@ -442,10 +442,23 @@ fn main() -> anyhow::Result<()> {
             alt.values[7]
         )?;
     }
-    writeln!(w, "\n(Check: at r_int = 6 mm the first column is MODEL.md §11's 8.22800831e−10 m/N.) The other reading changes the large, nearly cancelling T and U terms by a factor of ~10 at θf ≈ 0.054 and moves the coupling by the amount shown; MODEL.md §5 records that finite elements confirm the used reading within 1–3.5 %.\n")?;
+    writeln!(w, "\nIts effect on the mesh: the double-tooth positions of Fig. 12 method 3 (coupling, no relief, T0 = 40 N·m) re-solved here for the two-pair equilibrium with either coupling (every other compliance from the engine's result; the self-check column compares the re-solve with the engine's tables against the engine's own K_mesh):\n")?;
+    writeln!(w, "| r_int (mm) | self-check (max rel. diff.) | double-tooth mean K_mesh, −61.51/60.86 (N/m) | with −615.1/608.6 (N/m) | change |\n|---|---|---|---|---|")?;
+    let (alt8, alt9) = t1u1_other_reading();
+    for r in [4.0, 6.0, 8.0] {
+        let (check, ku, ka) = resolve_with_coupling(r, &alt8, &alt9, None);
+        writeln!(
+            w,
+            "| {r} | {check:.1e} | {} | {} | {:+.1} % |",
+            e8(ku),
+            e8(ka),
+            pct(ka, ku)
+        )?;
+    }
+    writeln!(w, "\n(Check: at r_int = 6 mm the first column of the first table is MODEL.md §11's 8.22800831e−10 m/N.) The other reading turns T1 and U1 from about ±0.05 into ∓1.6 (the T and U terms nearly cancel for equal tooth angles, so the coupling moves by a few percent only) and lowers the double-tooth K_mesh by 1–2 %; MODEL.md §5 records that finite elements confirm the used reading within 1–3.5 % and put the other one 8–18 % off.\n")?;
 
     writeln!(w, "## Where we differ and why\n")?;
-    writeln!(w, "- **Linear vs nonlinear contact** (Fig. 11): the trend agrees; the size (8.1 % / 11.7 % against 12 % / 16 %) depends on r_int, which the paper does not state: 8 mm reproduces the paper's figures, 4 mm (needed for the 43.9 %) does not. The CI test asserts our values (±1 point, the change that a different sweep resolution or solver tolerance could not explain) and the trend.\n- **Coupling effect** (43.9 %): reproduced to within about a point at r_int = 4 mm; larger bores give less (table above), which is the basis of the r_int choice.\n- **Optimum relief length**: the paper shows its existence, not a number; with the radial measure ours lies near Ln ≈ {:.2}. The other length measures move it (above). Beyond the highest point of single-tooth contact the scan is not continued (see Fig. 9).\n- **Fig. 8**: at Cn = 0.3 the double-tooth zone is not yet reduced: 6 µm of relief is less than the tooth deflection at 40 N·m.\n- **ISO 6336**: the quoted 13.60 / 20.88 include the material ratio E/E_st; the standard's stiffness is for solid discs and is higher than the analytical model's with a 4 mm bore.", opt_radial.0)?;
+    writeln!(w, "- **Linear vs nonlinear contact** (Fig. 11): the trend agrees; the size (8.1 % / 11.7 % against 12 % / 16 %) depends on r_int, which the paper does not state: 8 mm reproduces the paper's figures, 4 mm (needed for the 43.9 %) does not. The CI test asserts our values (±1 point, the change that a different sweep resolution or solver tolerance could not explain) and the trend.\n- **Coupling effect** (43.9 %): reproduced to within about a point at r_int = 4 mm; larger bores give less (table above), which is the basis of the r_int choice.\n- **Optimum relief length**: the paper shows its existence, not a number; with the radial measure ours lies near Ln ≈ {:.2}. The other length measures move it (above). Beyond the highest point of single-tooth contact the scan is not continued (see Fig. 9).\n- **T1/U1 cell**: the other reading would lower the double-tooth K_mesh by 1–2 % (table above): it does not change any conclusion, and the finite elements of MODEL.md §5 decide for −61.51/60.86.\n- **Fig. 8**: at Cn = 0.3 the double-tooth zone is not yet reduced: 6 µm of relief is less than the tooth deflection at 40 N·m.\n- **ISO 6336**: the quoted 13.60 / 20.88 include the material ratio E/E_st; the standard's stiffness is for solid discs and is higher than the analytical model's with a 4 mm bore.", opt_radial.0)?;
 
     std::fs::write(root.join("docs/validation.md"), md)?;
     eprintln!("wrote docs/validation.md");

@@ -114,3 +114,16 @@ fn profile_errors_leave_the_single_tooth_stiffness_unchanged() {
     assert!(n > 20, "{n} single-contact positions");
     assert!(worst < 1e-9, "{worst}");
 }
+
+#[test]
+fn coupling_resolve_reproduces_the_engine_and_bounds_the_t1_u1_reading() {
+    // Re-solving the two-pair equilibrium from the engine's compliances with the engine's
+    // coupling tables reproduces its K_mesh to rounding (an independent check of the solve and
+    // of the coupling assignment); the other T1/U1 reading moves the double-tooth K_mesh by
+    // 1-2 % (report: -1.2 % at r_int = 4 mm), never by more than 3 %.
+    let (alt8, alt9) = t1u1_other_reading();
+    let (check, used, alt) = resolve_with_coupling(4.0, &alt8, &alt9, PPC);
+    assert!(check < 1e-9, "{check}");
+    let change = pct(alt, used);
+    assert!(change < -0.5 && change > -3.0, "{change}");
+}

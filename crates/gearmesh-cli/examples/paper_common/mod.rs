@@ -274,3 +274,128 @@ pub fn summary_line(r: &Run) -> String {
 
 /// Header of [`summary_line`].
 pub const SUMMARY_HEADER: &str = "value,k_mesh_mean_n_per_m,k_mesh_min_n_per_m,k_mesh_max_n_per_m,k_mesh_single_mean_n_per_m,k_mesh_multi_mean_n_per_m,multi_contact_fraction,lste_mean_um,lste_pp_um,nste_pp_um";
+
+/// K_mesh over the double-tooth positions of Fig. 12 method 3 (coupling, no relief) at `r_int`,
+/// re-solved here for the two-pair equilibrium (Eq. 12–13, nonlinear contact C_h F^0.9) with the
+/// coupling of Eqs. 8–9 from `table8`/`table9` (Tables A.2/A.3 or a modified copy), every other
+/// compliance taken from the engine's result. Returns (largest relative difference between the
+/// re-solve with the engine's tables and the engine's K_mesh — the self-check —, mean K_mesh
+/// with the engine's tables, mean K_mesh with the modified tables).
+pub fn resolve_with_coupling(
+    r_int: f64,
+    alt8: &[gearmesh::stiffness::fits::Row9; 9],
+    alt9: &[gearmesh::stiffness::fits::Row9; 9],
+    ppc: Option<usize>,
+) -> (f64, f64, f64) {
+    use gearmesh::stiffness::coupling::{
+        adjacent_pair_coupling, CouplingCoefficients, CouplingRow, ToothLoad,
+    };
+    use gearmesh::stiffness::fits;
+    let e: Vec<Edit> = vec![
+        ("pinion.bore_radius_mm", f(r_int)),
+        ("gear.bore_radius_mm", f(r_int)),
+    ];
+    let loaded = load_with("fig12_method3_xie_2018", &e, true, ppc);
+    let v = &loaded.variants[0];
+    let pair = &v.analysis.pair;
+    let force = v.analysis.force();
+    let mut points = Vec::new();
+    gearmesh_cli::runner::solve(v, &mut (), |p| {
+        points.push(p.result);
+        Ok(())
+    })
+    .expect("solves");
+    let coeffs = |g: &gearmesh::geometry::Gear, t8: &[fits::Row9; 9], t9: &[fits::Row9; 9]| {
+        CouplingCoefficients {
+            eq8: CouplingRow::evaluate(t8, g.hf(), g.theta_f),
+            eq9: CouplingRow::evaluate(t9, g.hf(), g.theta_f),
+            in_fitted_range: true,
+        }
+    };
+    let used = (
+        coeffs(&pair.pinion, &fits::TABLE_A2, &fits::TABLE_A3),
+        coeffs(&pair.gear, &fits::TABLE_A2, &fits::TABLE_A3),
+    );
+    let alt = (
+        coeffs(&pair.pinion, alt8, alt9),
+        coeffs(&pair.gear, alt8, alt9),
+    );
+    let load = |g: &gearmesh::geometry::Gear, alpha: f64| ToothLoad {
+        alpha,
+        u: g.base_radius / alpha.cos() - g.root_chord,
+    };
+    // (displacement at pair 0 per force at 1, at 1 per force at 0), pinion + gear, `opposite`.
+    let coupling = |c: &(CouplingCoefficients, CouplingCoefficients), s0: f64, s1: f64| {
+        let (p, g) = (&pair.pinion, &pair.gear);
+        let ap = |s: f64| s / p.base_radius - p.alpha2;
+        let ag = |s: f64| (pair.n1n2 - s) / g.base_radius - g.alpha2;
+        let sf = |g: &gearmesh::geometry::Gear| 2.0 * g.root_radius * g.theta_f.sin();
+        let cp = adjacent_pair_coupling(
+            &c.0,
+            load(p, ap(s0)),
+            load(p, ap(s1)),
+            true,
+            sf(p),
+            p.youngs_modulus,
+            pair.face_width,
+        );
+        let cg = adjacent_pair_coupling(
+            &c.1,
+            load(g, ag(s0)),
+            load(g, ag(s1)),
+            false,
+            sf(g),
+            g.youngs_modulus,
+            pair.face_width,
+        );
+        (cp.0 + cg.0, cp.1 + cg.1)
+    };
+    let (mut check, mut k_used, mut k_alt, mut n) = (0.0f64, 0.0, 0.0, 0usize);
+    for r in points
+        .iter()
+        .filter(|r| r.loaded_pairs == 2 && r.n_pairs == 2)
+    {
+        let (a, b) = (&r.pairs()[0], &r.pairs()[1]);
+        let c0 = a.pinion.total() + a.gear.total();
+        let c1 = b.pinion.total() + b.gear.total();
+        let ch = a.contact_deflection / a.force.powf(0.9);
+        let solve = |k01: f64, k10: f64| {
+            // δ at pair 0 minus δ at pair 1 as a function of F0, F1 = F − F0: bisection.
+            let d = |f0: f64| {
+                let f1 = force - f0;
+                (f0 * c0 + f1 * k01 + ch * f0.powf(0.9)) - (f1 * c1 + f0 * k10 + ch * f1.powf(0.9))
+            };
+            let (mut lo, mut hi) = (0.0, force);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if d(mid) > 0.0 {
+                    hi = mid
+                } else {
+                    lo = mid
+                }
+            }
+            let f0 = 0.5 * (lo + hi);
+            force / (f0 * c0 + (force - f0) * k01 + ch * f0.powf(0.9))
+        };
+        let (u01, u10) = coupling(&used, a.s, b.s);
+        let (a01, a10) = coupling(&alt, a.s, b.s);
+        let ku = solve(u01, u10);
+        check = check.max((ku / r.k_mesh - 1.0).abs());
+        k_used += ku;
+        k_alt += solve(a01, a10);
+        n += 1;
+    }
+    (check, k_used / n as f64, k_alt / n as f64)
+}
+
+/// Tables A.2/A.3 with the other reading of the T1/U1 C cells (−615.1/608.6, mirrored in A.3).
+pub fn t1u1_other_reading() -> ([[f64; 9]; 9], [[f64; 9]; 9]) {
+    use gearmesh::stiffness::fits;
+    let mut alt8 = fits::TABLE_A2;
+    alt8[6][2] = -615.1;
+    alt8[7][2] = 608.6;
+    let mut alt9 = fits::TABLE_A3;
+    alt9[6][2] = 615.1;
+    alt9[7][2] = -608.6;
+    (alt8, alt9)
+}
