@@ -63,7 +63,7 @@ def test_missing_file(tmp_path):
 
 def test_bad_torque_and_deviations_in_the_warm_path():
     pair = gearmesh.GearPair()
-    with pytest.raises(ValueError, match=r"load\.torque_nm = -5: must be a finite number in \(0, ∞\) N·m"):
+    with pytest.raises(ValueError, match=r"load\.torque_nm = -5: must be a finite number in \[0\.000001, 1000000000\] N·m"):
         pair.solve(torque_nm=-5.0)
     with pytest.raises(ValueError, match=r"load\.torque_nm = NaN|load\.torque_nm = nan"):
         pair.sweep_torque([10.0, float("nan")])
@@ -110,5 +110,5 @@ def test_engine_failures_map_to_runtime_error():
     with pytest.raises(ValueError) as info:
         _gearmesh._raise_engine_error("input")
     assert str(info.value) == (
-        "invalid input (1 problem):\n  - load.torque_nm = -1: must be a finite number in (0, ∞) N·m"
+        "invalid input (1 problem):\n  - load.torque_nm = -1: must be a finite number in [0.000001, 1000000000] N·m"
     )
