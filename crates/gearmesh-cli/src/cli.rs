@@ -386,7 +386,6 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
         export::write_summary_json(
             staging.create("summary.json")?,
             &v.analysis,
-            &v.analysis.prepare(),
             &r.summary,
             &v.spec,
             &r.warnings,
@@ -442,15 +441,8 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
             .zip(&results)
             .map(|(v, r)| {
                 let mut buf = Vec::new();
-                export::write_summary_json(
-                    &mut buf,
-                    &v.analysis,
-                    &v.analysis.prepare(),
-                    &r.summary,
-                    &v.spec,
-                    &r.warnings,
-                )
-                .ok();
+                export::write_summary_json(&mut buf, &v.analysis, &r.summary, &v.spec, &r.warnings)
+                    .ok();
                 let mut val: serde_json::Value = serde_json::from_slice(&buf).unwrap_or_default();
                 if let Some(o) = val.as_object_mut() {
                     o.insert("variant".into(), v.number.into());

@@ -4,7 +4,7 @@ use std::io::Write;
 
 use gearmesh::geometry::GearPair;
 use gearmesh::model::PairResult;
-use gearmesh::{Analysis, PreparedPair, Summary, SweepPoint};
+use gearmesh::{Analysis, Summary, SweepPoint};
 
 /// A number rounded to 10 significant digits, printed in its shortest form: plain for
 /// magnitudes in [1e-4, 1e12), scientific otherwise (compliances read as 6.005845788e-12).
@@ -180,7 +180,6 @@ pub fn geometry_json(p: &GearPair) -> serde_json::Value {
 pub fn write_summary_json<W: Write>(
     w: W,
     analysis: &Analysis,
-    prepared: &PreparedPair,
     summary: &Summary,
     input: &gearmesh::InputSpec,
     warnings: &[gearmesh::Warning],
@@ -191,7 +190,7 @@ pub fn write_summary_json<W: Write>(
     obj.insert("mesh_force_n".into(), serde_json::json!(analysis.force()));
     obj.insert("positions".into(), serde_json::json!(analysis.sweep.len()));
     obj.insert("settings".into(), serde_json::to_value(analysis.settings)?);
-    obj.insert("geometry".into(), geometry_json(prepared.pair()));
+    obj.insert("geometry".into(), geometry_json(&analysis.pair));
     obj.insert("warnings".into(), serde_json::to_value(warnings)?);
     obj.insert("input".into(), serde_json::to_value(input)?);
     obj.insert(

@@ -110,7 +110,6 @@ impl Staging {
     }
 
     /// Path of a file in the staging folder.
-    #[allow(dead_code)]
     pub fn path(&self, name: &str) -> PathBuf {
         self.dir.join(name)
     }

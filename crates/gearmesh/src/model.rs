@@ -571,13 +571,7 @@ impl PreparedPair {
             pr.force = f;
             pr.load_share = f / force;
             pr.loaded = sol.loaded[k];
-            pr.contact_deflection = self.contact.deflection(f);
-            // Secant compliance δ_h/F from the deflection (one power, not two).
-            pr.contact_compliance = if self.contact.kappa == 1.0 {
-                Some(self.contact.c_h)
-            } else {
-                (f > 0.0).then(|| pr.contact_deflection / f)
-            };
+            (pr.contact_deflection, pr.contact_compliance) = self.contact.deflection_and_secant(f);
         }
         Ok(PositionResult {
             theta_loc: geometry.theta_loc,

@@ -7,7 +7,7 @@
 //! [`crate::spec`] calls them from `TryFrom<&InputSpec> for Analysis`.
 
 use crate::deviations::{gear_relief_start, pinion_relief_start, TipRelief};
-use crate::geometry::{inv, inv_inverse, Gear, GearPair, Side};
+use crate::geometry::{inv, Gear, GearPair, Side};
 use crate::model::Warning;
 use crate::spec::{Analysis, InputProblem};
 use crate::stiffness::foundation::{fillet_compliance, FilletCoefficients, FilletModel};
@@ -54,18 +54,7 @@ pub fn tip_thickness(gear: &Gear) -> f64 {
     2.0 * gear.tip_half_thickness()
 }
 
-/// The zero-backlash working pressure angle: inv α_w = inv α0 + 2 tan α0 (x_p + x_g)/(z_p + z_g).
-/// None when the shifts are so negative that inv α_w ≤ 0.
-pub fn zero_backlash_pressure_angle(
-    pinion: &Gear,
-    gear: &Gear,
-    pressure_angle: f64,
-) -> Option<f64> {
-    let v = inv(pressure_angle)
-        + 2.0 * pressure_angle.tan() * (pinion.profile_shift + gear.profile_shift)
-            / f64::from(pinion.teeth + gear.teeth);
-    (v > 0.0).then(|| inv_inverse(v))
-}
+pub use crate::geometry::zero_backlash_pressure_angle;
 
 /// The zero-backlash centre distance a0 = (R_bp + R_bg)/cos α_w0 (m).
 pub fn zero_backlash_center_distance(

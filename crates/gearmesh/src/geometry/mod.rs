@@ -192,6 +192,19 @@ impl Gear {
     }
 }
 
+/// The zero-backlash working pressure angle: inv α_w = inv α0 + 2 tan α0 (x_p + x_g)/(z_p + z_g).
+/// None when the shifts are so negative that inv α_w ≤ 0.
+pub fn zero_backlash_pressure_angle(
+    pinion: &Gear,
+    gear: &Gear,
+    pressure_angle: f64,
+) -> Option<f64> {
+    let v = inv(pressure_angle)
+        + 2.0 * pressure_angle.tan() * (pinion.profile_shift + gear.profile_shift)
+            / f64::from(pinion.teeth + gear.teeth);
+    (v > 0.0).then(|| inv_inverse(v))
+}
+
 /// A validated gear pair: the two gears, the face width and the operating kinematics (MODEL.md §2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GearPair {
@@ -236,10 +249,9 @@ impl GearPair {
         let (center_distance, working_pressure_angle) = match center_distance {
             Some(a) => (a, (rb_sum / a).clamp(-1.0, 1.0).acos()),
             None => {
-                let inv_w = inv(pressure_angle)
-                    + 2.0 * pressure_angle.tan() * (pinion.profile_shift + gear.profile_shift)
-                        / f64::from(pinion.teeth + gear.teeth);
-                let aw = inv_inverse(inv_w);
+                // Validation refuses shifts without a working angle; 0 keeps this total.
+                let aw =
+                    zero_backlash_pressure_angle(&pinion, &gear, pressure_angle).unwrap_or(0.0);
                 (rb_sum / aw.cos(), aw)
             }
         };

@@ -52,12 +52,18 @@ impl ContactLaw {
 
     /// Secant compliance δ_h/F = C_h F^(κ−1) (m/N); None for F = 0 with κ < 1 (infinite).
     pub fn secant_compliance(&self, force: f64) -> Option<f64> {
-        if self.kappa == 1.0 {
+        self.deflection_and_secant(force).1
+    }
+
+    /// The deflection C_h F^κ and the secant compliance δ_h/F together, from one power.
+    #[inline]
+    pub fn deflection_and_secant(&self, force: f64) -> (f64, Option<f64>) {
+        let d = self.deflection(force);
+        let secant = if self.kappa == 1.0 {
             Some(self.c_h)
-        } else if force > 0.0 {
-            Some(self.c_h * force.powf(self.kappa - 1.0))
         } else {
-            None
-        }
+            (force > 0.0).then(|| d / force)
+        };
+        (d, secant)
     }
 }
