@@ -25,12 +25,31 @@ fn bad(key: &str, obj: &Bound<'_, PyAny>, what: &str) -> BindError {
 /// pathological (or self-referential) structure long before the native stack is at risk.
 pub const MAX_DEPTH: usize = 32;
 
+/// Most values (numbers, strings, containers) one config may hold. A list shared by several
+/// keys is converted once per use, so a structure of nested shared lists can expand
+/// exponentially; the input file is limited to `gearmesh::spec::MAX_INPUT_BYTES` of text, and
+/// two million values (about 16 MB of TOML) hold any real input (a profile chart of 1000 points
+/// on each of 1000 teeth) while keeping the conversion under a second and a few hundred MB.
+pub const MAX_VALUES: usize = 2_000_000;
+
 /// The containers being converted (their addresses), outermost first: finds self-references and
-/// bounds the depth.
+/// bounds the depth; and the count of values converted so far ([`MAX_VALUES`]).
 #[derive(Default)]
-struct Path(Vec<usize>);
+struct Path(Vec<usize>, usize);
 
 impl Path {
+    /// Counts one converted value; past [`MAX_VALUES`] a `ValueError`.
+    fn count(&mut self, key: &str) -> BindResult<()> {
+        self.1 += 1;
+        if self.1 > MAX_VALUES {
+            return Err(BindError::BadValue(format!(
+                "{}: the config holds more than {MAX_VALUES} values (counting a list once per place it is used): give plain data of a real size",
+                if key.is_empty() { "config" } else { key }
+            )));
+        }
+        Ok(())
+    }
+
     fn enter(&mut self, key: &str, obj: &Bound<'_, PyAny>) -> BindResult<()> {
         let id = obj.as_ptr() as usize;
         if self.0.contains(&id) {
@@ -104,6 +123,7 @@ fn to_toml_in(
     if obj.is_none() {
         return Ok(None);
     }
+    stack.count(key)?;
     if let Ok(b) = obj.cast::<PyBool>() {
         return Ok(Some(toml::Value::Boolean(b.is_true())));
     }

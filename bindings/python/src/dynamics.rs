@@ -123,7 +123,7 @@ fn run(
         ));
     };
     let analysis = config::analysis(&spec)?;
-    let cfg = dspec.resolve(analysis.pair(), analysis.deviations(), analysis.sweep())?;
+    let cfg = dspec.resolve(&analysis)?;
     let (ex, modal, iso) = py.detach(|| -> BindResult<_> {
         let run = analysis.run()?;
         let ex = Excitation::from_run(analysis.pair(), analysis.force(), &run)

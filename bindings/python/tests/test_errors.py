@@ -175,3 +175,15 @@ def test_impossible_designs_are_refused_not_returned():
     r = gearmesh.run(gearmesh.default_config())
     for a in (r.k_mesh, r.nste, r.lste, r.force, r.lsr):
         assert np.isfinite(a).all()
+
+
+def test_shared_lists_cannot_expand_without_bound():
+    # Regression (issue 22): 21 levels of a list shared twice took 5.4 s and 2.3 GB (2^21 leaves),
+    # 22 levels aborted the interpreter. Now refused after at most two million values.
+    node = [1.0]
+    for _ in range(24):
+        node = [node, node]
+    cfg = gearmesh.default_config()
+    cfg["profile_error"] = {"harmonics": node}
+    with pytest.raises(ValueError, match="more than 2000000 values"):
+        gearmesh.run(cfg)

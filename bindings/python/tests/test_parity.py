@@ -151,8 +151,39 @@ def test_run_many_on_a_dask_local_cluster():
         _same(g, w)
 
 
-def test_run_many_reports_a_bad_design():
+def test_run_many_keeps_every_result_and_names_the_failures():
+    # Regression (issue 22): one invalid design among many raised and threw the others away,
+    # without saying which design failed.
     designs = _designs()
     designs[2]["pinion"]["teeth"] = 40.5
-    with pytest.raises(ValueError, match="pinion.teeth: expected an integer, got 40.5"):
-        gearmesh.run_many(designs)
+    designs[0]["load"]["torque_nm"] = -1.0
+    with pytest.warns(RuntimeWarning, match="2 of 5 designs failed"):
+        got = gearmesh.run_many(designs)
+    assert len(got) == len(designs)
+    assert [f.index for f in got.failures] == [0, 2]
+    assert isinstance(got[2], gearmesh.DesignFailure) and not got[2]
+    assert isinstance(got[2].error, ValueError)
+    assert "pinion.teeth: expected an integer, got 40.5" in got[2].message
+    assert "load.torque_nm" in got[0].message
+    for i in (1, 3, 4):
+        _same(got[i], gearmesh.run(designs[i]))
+    assert len(got.results) == 3
+    assert "design 2: ValueError: " in got.summary()
+    # The option to raise: the first failure by index, named.
+    with pytest.raises(ValueError, match=r"design 0 of 5: .*load\.torque_nm"):
+        gearmesh.run_many(designs, on_error="raise")
+    with pytest.raises(ValueError, match="on_error"):
+        gearmesh.run_many(designs, on_error="ignore")
+
+
+def test_run_many_keeps_results_on_a_dask_cluster_too():
+    distributed = pytest.importorskip("distributed")
+    designs = _designs()
+    designs[1]["pinion"]["teeth"] = 40.5
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        with pytest.warns(RuntimeWarning, match="1 of 5 designs failed"):
+            got = gearmesh.run_many(designs, client=client)
+    assert [f.index for f in got.failures] == [1]
+    assert "pinion.teeth" in got[1].message
+    assert len(got.results) == 4

@@ -114,8 +114,9 @@ pub struct RunArgs {
     /// refused (exit 2) and left untouched. Locked while the run writes (`.NAME.gearmesh-lock`).
     #[arg(long, short, default_value = "gearmesh-out")]
     pub out: PathBuf,
-    /// Most positions one run may solve: sweep positions × study variants, plus tolerance
-    /// samples × positions per cycle. Larger runs are refused with the estimate.
+    /// Most work one run may do, in spur positions: sweep positions × study variants, plus
+    /// tolerance samples × positions per cycle, a sliced position counted by its cost (its
+    /// contacts). Larger runs are refused with the estimate of time and table size.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_POSITIONS)]
     pub max_positions: u64,
     /// Extra exports for dynamic models: `fourier:N` (fourier.json, the first N harmonics of
@@ -143,46 +144,39 @@ pub struct RunArgs {
 /// position with CSV output (BENCHMARKS.md), and ≈ 15 GB of `mesh.csv`.
 pub const DEFAULT_MAX_POSITIONS: u64 = 100_000_000;
 
-/// Bytes of `mesh.csv` per position, for the size estimate in the refusal (≈ 150 for the Table 1
-/// pair with its per-pair columns).
-const CSV_BYTES_PER_POSITION: u64 = 150;
-
-/// Checks the total work of the run against `--max-positions` before anything is written.
+/// Checks the total work of the run (`gearmesh::work`: positions × contacts per position over
+/// every variant and tolerance sample) against `--max-positions`, counted in spur-position
+/// equivalents (the run's estimated time over that of one spur position), before anything is
+/// written; the refusal says how long it would take and how many GB of tables it would write.
 fn check_work(args: &RunArgs, loaded: &Loaded) -> Result<(), Failure> {
-    let sweeps: u64 = loaded
+    let work = loaded
         .variants
         .iter()
-        .map(|v| v.analysis.sweep().len() as u64)
-        .sum();
-    let samples: u64 = loaded
-        .variants
-        .iter()
-        .filter_map(|v| {
-            v.analysis.tolerance().map(|t| {
-                (t.samples() as u64).saturating_mul(v.analysis.sweep().positions_per_cycle as u64)
-            })
-        })
-        .fold(0, u64::saturating_add);
-    let total = sweeps.saturating_add(samples);
-    if total > args.max_positions {
-        return Err(Failure::input(
-            "--max-positions",
-            &args.max_positions.to_string(),
-            format!(
-                "this run would solve {total} positions ({sweeps} in the sweep{} over {} variant(s){}), about {:.1} GB of CSV and {:.0} s of one core at 1.5 µs per position: reduce sweep.positions_per_cycle, sweep.cycles, the study values or tolerance.samples, or raise the limit with --max-positions {total}",
-                if loaded.study.is_some() { "s" } else { "" },
-                loaded.variants.len(),
-                if samples > 0 {
-                    format!(", plus {samples} for the tolerance samples")
-                } else {
-                    String::new()
-                },
-                (sweeps.saturating_mul(CSV_BYTES_PER_POSITION)) as f64 / 1e9,
-                total as f64 * 1.5e-6
-            ),
-        ));
+        .map(|v| gearmesh::work::estimate(&v.analysis))
+        .fold(
+            gearmesh::work::WorkEstimate::ZERO,
+            gearmesh::work::WorkEstimate::plus,
+        );
+    let equivalents = work.position_equivalents();
+    if equivalents <= args.max_positions {
+        return Ok(());
     }
-    Ok(())
+    Err(Failure::input(
+        "--max-positions",
+        &args.max_positions.to_string(),
+        format!(
+            "this run would solve {} positions of up to {} contacts each ({} variant(s){}), {}: the work of {equivalents} spur positions; reduce sweep.positions_per_cycle, sweep.cycles, sweep.span, model.slices, the study values or tolerance.samples, or raise the limit with --max-positions {equivalents}",
+            work.positions,
+            work.contacts_per_position,
+            loaded.variants.len(),
+            if loaded.variants.iter().any(|v| v.analysis.tolerance().is_some()) {
+                ", tolerance samples included"
+            } else {
+                ""
+            },
+            work.describe(!args.no_components)
+        ),
+    ))
 }
 
 /// Writes `text` to `out`; a closed pipe (`gearmesh example | head`) is not an error.

@@ -117,6 +117,13 @@ pub fn read_input(path: &Path) -> Result<String, Failure> {
             "cannot read input file: it is a folder; give a TOML file (e.g. `gearmesh example > pair.toml`)".into(),
         ));
     }
+    let max = gearmesh::spec::MAX_INPUT_BYTES;
+    if meta.len() > max as u64 {
+        return Err(bad(format!(
+            "cannot read input file: {} bytes is larger than the largest input gearmesh reads, {max} bytes (8 MiB; a real input is a few kB)",
+            meta.len()
+        )));
+    }
     let bytes = std::fs::read(path).map_err(|e| bad(format!("cannot read input file: {e}")))?;
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();

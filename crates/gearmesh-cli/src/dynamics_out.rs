@@ -43,7 +43,7 @@ pub fn run(
     staging: &Staging,
 ) -> Result<DynamicsRun, Failure> {
     let a = &variant.analysis;
-    let config = spec.resolve(a.pair(), a.deviations(), a.sweep())?;
+    let config = spec.resolve(a)?;
     let run = a
         .run()
         .map_err(|e| anyhow::anyhow!("dynamics: solving the excitation: {e}"))?;

@@ -10,9 +10,17 @@
 //!   manifest — is refused before anything is touched ([`OutputError::Refused`], exit 2).
 //! * The target is examined again right before the final rename; a folder that appeared, or an
 //!   earlier result that changed, during the run is left alone and the new result discarded.
-//! * Replacing: the old result is renamed aside, the new one renamed in, then the old one's
-//!   listed files are removed one by one (never a recursive delete of a folder gearmesh did not
-//!   create); if the move fails the old result is renamed back.
+//! * Replacing: the old and the new result exchange places in one step (`renameat2` with
+//!   `RENAME_EXCHANGE` on Linux), so a kill at any instant leaves one complete result at the
+//!   target; the swapped-out folder is checked again (a file a user wrote into it during the run
+//!   makes the two swap back and the new result is discarded), then its listed files are removed
+//!   one by one (never a recursive delete of a folder gearmesh did not create). Where the kernel
+//!   or the file system has no exchange, the old result is renamed aside and the new one renamed
+//!   in (renamed back if the move fails).
+//! * Leftovers of a run killed while replacing (an old result `.{name}.old-…`, a finished new one
+//!   `.{name}.partial-…` with its manifest) are found by the next run into the same target under
+//!   its lock: an old result is restored when the target is missing, and what is no longer needed
+//!   is removed file by file; each step is reported ([`Staging::notes`]).
 //! * Links are never followed when writing: a target that is a symbolic link is refused, files
 //!   are created with `create_new` (O_EXCL) inside the staging folder gearmesh just created.
 //! * A lock file [`lock_path`] `.{name}.gearmesh-lock` beside the target, held with an advisory
@@ -557,6 +565,8 @@ thread_local! {
     /// Test hook: make the move of the new result into place fail (after the old one was moved
     /// aside), to test that the old result is restored.
     static FAIL_MOVE_IN: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    /// Test hook: behave as a file system without `RENAME_EXCHANGE`.
+    static NO_EXCHANGE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 /// The final rename of the staging folder onto the target.
@@ -655,6 +665,7 @@ pub struct Staging {
     created_parents: Vec<PathBuf>,
     id: u128,
     committed: bool,
+    notes: Vec<String>,
 }
 
 impl Staging {
@@ -682,8 +693,10 @@ impl Staging {
             created_parents,
             id: nanos(),
             committed: false,
+            notes: Vec::new(),
         };
         staging.lock = Some(LockFile::acquire(&lock_path(target), target, &owner)?);
+        staging.notes = recover_interrupted_replace(target, &parent, &name);
         // Under the lock: what is there now is what the commit will compare against.
         staging.existing = classify(target)?;
         remove_stale_partials(&parent, &name, &owner);
@@ -724,6 +737,12 @@ impl Staging {
     /// Path of a file in the staging folder (for writers that take a path, such as the figures).
     pub fn path(&self, name: &str) -> PathBuf {
         self.dir.join(name)
+    }
+
+    /// What was done with the leftovers of an interrupted replacement of this target (also
+    /// returned by [`Staging::commit`] among its warnings).
+    pub fn notes(&self) -> &[String] {
+        &self.notes
     }
 
     /// The staging folder (where the result is being written).
@@ -812,36 +831,24 @@ impl Staging {
         let (parent, name) = parent_and_name(&self.target);
         let aside = parent.join(format!(".{name}.old-{}-{}", self.owner.pid, self.id));
         let had_old = now != Existing::Nothing;
-        if had_old {
-            std::fs::rename(&self.target, &aside).map_err(|e| {
+        let old_at = if had_old {
+            self.swap_in(&aside, &now)?
+        } else {
+            move_in(&self.dir, &self.target).map_err(|e| {
                 io(
                     e,
-                    format!("cannot move the earlier result {t} aside (nothing was changed)"),
+                    format!("cannot move the results into {t} (nothing was changed)"),
                 )
             })?;
-        }
-        if let Err(e) = move_in(&self.dir, &self.target) {
-            if had_old {
-                if let Err(back) = std::fs::rename(&aside, &self.target) {
-                    return Err(OutputError::Io(anyhow::anyhow!(
-                        "cannot move the results into {t} ({e}), nor the earlier result back from {} ({back}): it is intact there",
-                        aside.display()
-                    )));
-                }
-            }
-            return Err(io(
-                e,
-                format!(
-                    "cannot move the results into {t} (the earlier result, if any, is unchanged)"
-                ),
-            ));
-        }
+            aside
+        };
+        let aside = old_at;
         self.committed = true;
         guard.retain(|a| a.id != self.id);
         // Release the lock before a waiting signal handler may exit the process.
         drop(self.lock.take());
         drop(guard);
-        let mut warnings = Vec::new();
+        let mut warnings = std::mem::take(&mut self.notes);
         match now {
             Existing::Result(old) => warnings.extend(remove_listed(&aside, &old)),
             Existing::Empty => {
@@ -856,6 +863,168 @@ impl Staging {
         }
         Ok(warnings)
     }
+}
+
+impl Staging {
+    /// Puts the finished result at the target in place of the earlier one `now` and returns
+    /// where the earlier one is afterwards. With an exchange, the swapped-out folder is checked
+    /// once more against `now`: if something was written into it during the run, the two swap
+    /// back and the new result is discarded. Without one, the earlier result is renamed to
+    /// `aside` and the new one renamed in (the earlier one renamed back if that fails).
+    fn swap_in(&self, aside: &Path, now: &Existing) -> Result<PathBuf, OutputError> {
+        let t = self.target.display();
+        match exchange(&self.dir, &self.target) {
+            Ok(()) => {
+                // The earlier result now sits at the staging path.
+                let swapped_out = classify(&self.dir);
+                if !matches!(&swapped_out, Ok(e) if e == now) {
+                    exchange(&self.dir, &self.target).map_err(|e| {
+                        io(e, format!("the folder {t} changed while its result was being replaced, and the earlier folder could not be swapped back from {}", self.dir.display()))
+                    })?;
+                    return Err(OutputError::Refused(format!(
+                        "output folder {t} changed while gearmesh was running (something was written into it): it was left untouched and the new result was discarded; run again"
+                    )));
+                }
+                Ok(self.dir.clone())
+            }
+            Err(e) if exchange_unsupported(&e) => {
+                std::fs::rename(&self.target, aside).map_err(|e| {
+                    io(
+                        e,
+                        format!("cannot move the earlier result {t} aside (nothing was changed)"),
+                    )
+                })?;
+                if let Err(e) = move_in(&self.dir, &self.target) {
+                    if let Err(back) = std::fs::rename(aside, &self.target) {
+                        return Err(OutputError::Io(anyhow::anyhow!(
+                            "cannot move the results into {t} ({e}), nor the earlier result back from {} ({back}): it is intact there, and the next run into {t} restores it",
+                            aside.display()
+                        )));
+                    }
+                    return Err(io(
+                        e,
+                        format!(
+                            "cannot move the results into {t} (the earlier result is unchanged)"
+                        ),
+                    ));
+                }
+                Ok(aside.to_path_buf())
+            }
+            Err(e) => Err(io(
+                e,
+                format!("cannot move the results into {t} (the earlier result is unchanged)"),
+            )),
+        }
+    }
+}
+
+/// Exchanges the folders `a` and `b` in one step (`renameat2(RENAME_EXCHANGE)`).
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    #[cfg(test)]
+    if FAIL_MOVE_IN.with(std::cell::Cell::get) {
+        return Err(std::io::Error::other("injected failure"));
+    }
+    #[cfg(test)]
+    if NO_EXCHANGE.with(std::cell::Cell::get) {
+        return Err(std::io::Error::from_raw_os_error(libc::EINVAL));
+    }
+    use rustix::fs::{renameat_with, RenameFlags, CWD};
+    renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE).map_err(std::io::Error::from)
+}
+
+/// No atomic exchange off Linux: the caller falls back to two renames.
+#[cfg(not(target_os = "linux"))]
+fn exchange(_a: &Path, _b: &Path) -> std::io::Result<()> {
+    Err(std::io::Error::from(std::io::ErrorKind::Unsupported))
+}
+
+/// An exchange the kernel or the file system does not offer (ENOSYS, EINVAL, EOPNOTSUPP).
+fn exchange_unsupported(e: &std::io::Error) -> bool {
+    #[cfg(unix)]
+    if matches!(
+        e.raw_os_error(),
+        Some(libc::ENOSYS | libc::EINVAL | libc::EOPNOTSUPP)
+    ) {
+        return true;
+    }
+    e.kind() == std::io::ErrorKind::Unsupported
+}
+
+/// Hidden sibling folders of `target` whose names start with `.{name}.{kind}-`.
+fn siblings(parent: &Path, name: &str, kind: &str) -> Vec<PathBuf> {
+    let prefix = format!(".{name}.{kind}-");
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return Vec::new();
+    };
+    let mut out: Vec<PathBuf> = entries
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with(&prefix))
+        .map(|e| e.path())
+        .filter(|p| std::fs::symlink_metadata(p).is_ok_and(|m| m.is_dir()))
+        .collect();
+    out.sort();
+    out
+}
+
+/// Under the target's lock: the leftovers of a run killed while it replaced `target` (an
+/// earlier result renamed to `.{name}.old-…`; a finished result `.{name}.partial-…` that holds
+/// its manifest and no owner record). When the target is missing, the newest earlier result
+/// is put back (as it was, with anything a user added to it); every other intact leftover result is removed file by file. Folders
+/// holding anything gearmesh did not write are left alone and named. Returns what was done.
+fn recover_interrupted_replace(target: &Path, parent: &Path, name: &str) -> Vec<String> {
+    let t = target.display();
+    let mut notes = Vec::new();
+    let mut olds = siblings(parent, name, "old");
+    let finished: Vec<PathBuf> = siblings(parent, name, "partial")
+        .into_iter()
+        .filter(|p| !p.join(OWNER).exists() && p.join(MANIFEST).exists())
+        .collect();
+    if olds.is_empty() && finished.is_empty() {
+        return notes;
+    }
+    if matches!(classify(target), Ok(Existing::Nothing)) {
+        // Renaming back loses nothing, so a folder with a user's file in it is restored too.
+        if let Some(i) = olds.iter().rposition(|p| p.join(MANIFEST).is_file()) {
+            let old = olds.remove(i);
+            match std::fs::rename(&old, target) {
+                Ok(()) => notes.push(format!(
+                    "restored the earlier result at {t} from {}, where a run interrupted while replacing it had left it",
+                    old.display()
+                )),
+                Err(e) => notes.push(format!(
+                    "an earlier result of {t} is at {} (left by an interrupted run) and could not be restored ({e})",
+                    old.display()
+                )),
+            }
+        }
+    }
+    for p in olds.iter().chain(&finished) {
+        match classify(p) {
+            Ok(Existing::Result(m)) => {
+                let what = if olds.contains(p) {
+                    "the earlier result"
+                } else {
+                    "the unfinished replacement"
+                };
+                match remove_listed(p, &m) {
+                    None => notes.push(format!(
+                        "removed {what} {} left by a run interrupted while replacing {t}",
+                        p.display()
+                    )),
+                    Some(w) => notes.push(w),
+                }
+            }
+            Ok(Existing::Empty) => {
+                std::fs::remove_dir(p).ok();
+            }
+            _ => notes.push(format!(
+                "{} was left by a run interrupted while replacing {t} and holds files gearmesh did not write: left there",
+                p.display()
+            )),
+        }
+    }
+    notes
 }
 
 impl Drop for Staging {
@@ -965,22 +1134,123 @@ mod tests {
             .into_iter()
             .map(|n| (n.clone(), std::fs::read(out.join(&n)).unwrap()))
             .collect();
+        // With the exchange (it fails: nothing moved) and without it (the old result is moved
+        // aside, then moving the new one in fails, and the old one is moved back).
+        for no_exchange in [false, true] {
+            let s = Staging::new(&out, "test").unwrap();
+            writeln!(s.create("a.csv").unwrap(), "new").unwrap();
+            FAIL_MOVE_IN.with(|f| f.set(true));
+            NO_EXCHANGE.with(|f| f.set(no_exchange));
+            let err = s.commit("test");
+            FAIL_MOVE_IN.with(|f| f.set(false));
+            NO_EXCHANGE.with(|f| f.set(false));
+            let Err(OutputError::Io(e)) = err else {
+                panic!("the injected failure was not reported")
+            };
+            assert!(format!("{e:#}").contains("injected failure"), "{e:#}");
+            let after: Vec<(String, Vec<u8>)> = listing(&out)
+                .into_iter()
+                .map(|n| (n.clone(), std::fs::read(out.join(&n)).unwrap()))
+                .collect();
+            assert_eq!(after, before, "the earlier result is back, byte for byte");
+            assert_eq!(listing(tmp.path()), ["out"]);
+        }
+    }
+
+    #[test]
+    fn a_replacement_swaps_in_one_step_and_without_the_exchange_in_two() {
+        for no_exchange in [false, true] {
+            let tmp = tempfile::tempdir().unwrap();
+            let out = tmp.path().join("out");
+            result(&out, "old");
+            NO_EXCHANGE.with(|f| f.set(no_exchange));
+            result(&out, "new");
+            NO_EXCHANGE.with(|f| f.set(false));
+            assert_eq!(std::fs::read_to_string(out.join("a.csv")).unwrap(), "new\n");
+            assert_eq!(listing(tmp.path()), ["out"], "nothing left beside it");
+        }
+    }
+
+    /// Moves a finished result written at `from` to `to` (as a killed run leaves it).
+    fn leave(from: &Path, to: &Path) {
+        std::fs::rename(from, to).unwrap();
+    }
+
+    #[test]
+    fn a_run_killed_between_the_two_renames_is_repaired_by_the_next_run() {
+        // Without the exchange a kill between "old aside" and "new in" leaves no result at the
+        // target: the old one in `.out.old-…`, the finished new one in `.out.partial-…` (its
+        // manifest written, its owner record already removed). The next run restores the old
+        // result, removes the unfinished new one and says so.
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        result(&out, "old");
+        let fresh = tmp.path().join("fresh");
+        result(&fresh, "new");
+        leave(&out, &tmp.path().join(".out.old-1-7"));
+        leave(&fresh, &tmp.path().join(".out.partial-1-7"));
         let s = Staging::new(&out, "test").unwrap();
-        writeln!(s.create("a.csv").unwrap(), "new").unwrap();
-        // The old result is moved aside, then moving the new one in fails.
-        FAIL_MOVE_IN.with(|f| f.set(true));
-        let err = s.commit("test");
-        FAIL_MOVE_IN.with(|f| f.set(false));
-        let Err(OutputError::Io(e)) = err else {
-            panic!("the injected failure was not reported")
-        };
-        assert!(format!("{e:#}").contains("injected failure"), "{e:#}");
-        let after: Vec<(String, Vec<u8>)> = listing(&out)
-            .into_iter()
-            .map(|n| (n.clone(), std::fs::read(out.join(&n)).unwrap()))
-            .collect();
-        assert_eq!(after, before, "the earlier result is back, byte for byte");
+        let notes = s.notes().join("\n");
+        assert!(notes.contains("restored the earlier result"), "{notes}");
+        assert!(
+            notes.contains("removed the unfinished replacement"),
+            "{notes}"
+        );
+        assert_eq!(std::fs::read_to_string(out.join("a.csv")).unwrap(), "old\n");
+        drop(s);
         assert_eq!(listing(tmp.path()), ["out"]);
+        // With the exchange a kill after the swap leaves the old result at the staging path:
+        // the target holds the new result, and the next run removes the old one.
+        let fresh = tmp.path().join("fresh");
+        result(&fresh, "older");
+        leave(&fresh, &tmp.path().join(".out.partial-2-9"));
+        let s = Staging::new(&out, "test").unwrap();
+        writeln!(s.create("a.csv").unwrap(), "newest").unwrap();
+        let warnings = s.commit("test").unwrap().join("\n");
+        assert!(
+            warnings.contains("removed the unfinished replacement"),
+            "{warnings}"
+        );
+        assert_eq!(listing(tmp.path()), ["out"]);
+        assert_eq!(
+            std::fs::read_to_string(out.join("a.csv")).unwrap(),
+            "newest\n"
+        );
+    }
+
+    #[test]
+    fn a_leftover_holding_a_users_file_is_restored_or_named_and_kept() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        let fresh = tmp.path().join("fresh");
+        result(&fresh, "old");
+        std::fs::write(fresh.join("notes.txt"), "mine").unwrap();
+        leave(&fresh, &tmp.path().join(".out.old-3-1"));
+        // The target is missing: the old folder goes back as it was, the note with it.
+        let s = Staging::new(&out, "test").unwrap();
+        assert!(s.notes()[0].contains("restored"), "{:?}", s.notes());
+        drop(s);
+        assert_eq!(
+            listing(&out),
+            [MANIFEST, "a.csv", "notes.txt", "summary.json"]
+        );
+        // A second such folder beside a target that exists is named and left alone.
+        let fresh = tmp.path().join("fresh");
+        result(&fresh, "new");
+        leave(&out, &tmp.path().join(".out.old-3-2"));
+        leave(&fresh, &out);
+        let s = Staging::new(&out, "test").unwrap();
+        let notes = s.notes().join("\n");
+        assert!(
+            notes.contains("holds files gearmesh did not write"),
+            "{notes}"
+        );
+        drop(s);
+        let kept = tmp.path().join(".out.old-3-2");
+        assert_eq!(
+            listing(&kept),
+            [MANIFEST, "a.csv", "notes.txt", "summary.json"]
+        );
     }
 
     #[test]

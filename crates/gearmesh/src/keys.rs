@@ -198,18 +198,84 @@ pub fn nearest_key(key: &str) -> Option<String> {
         .map(|(_, k)| k)
 }
 
+/// Most unknown keys reported one by one (each is located in the text and matched to its
+/// nearest known key); the rest are counted in one more problem, so the check stays linear in
+/// the size of the input.
+pub const MAX_UNKNOWN_REPORTED: usize = 20;
+
+/// The problem for a key name that holds a dot (`"load.torque_nm" = 400` in TOML, or
+/// `cfg["load.torque_nm"]` in Python): one key of that name, which TOML does not split, so it
+/// would otherwise be joined into a known path by the check and then ignored.
+fn dotted_name_problem(prefix: &str, name: &str, text: &str) -> InputProblem {
+    let meant = if prefix.is_empty() {
+        name.to_string()
+    } else {
+        format!("{prefix}.{name}")
+    };
+    let shown = if prefix.is_empty() {
+        format!("\"{name}\"")
+    } else {
+        format!("{prefix}.\"{name}\"")
+    };
+    let (table, leaf) = meant.rsplit_once('.').unwrap_or(("", &meant));
+    InputProblem {
+        key: shown,
+        value: String::new(),
+        message: format!(
+            "is one key whose name contains a dot (a quoted key, or a dict key with a dot), not `{meant}`: write `{leaf} = …` under [{table}] or the dotted key unquoted (`{meant} = …`; in Python nested dicts)"
+        ),
+        location: locate_key(text, name),
+    }
+}
+
 /// Reports every key of `table` that is not a known key (the `[study]` table is free-form and
-/// checked by the front end; harmonics are checked by their own type).
+/// checked by the front end; harmonics are checked by their own type), the first
+/// [`MAX_UNKNOWN_REPORTED`] one by one and a count of the rest.
 pub fn check_unknown_keys(table: &toml::Table, text: &str, out: &mut Vec<InputProblem>) {
     let known = known_keys();
-    fn walk(
-        t: &toml::Table,
-        prefix: &str,
-        known: &[String],
-        text: &str,
-        out: &mut Vec<InputProblem>,
-    ) {
+    let before = out.len();
+    walk_keys(table, "", &known, text, out);
+    let unknown = out.len() - before;
+    if unknown > MAX_UNKNOWN_REPORTED {
+        out.truncate(before + MAX_UNKNOWN_REPORTED);
+        out.push(InputProblem {
+            key: "input".into(),
+            value: String::new(),
+            message: format!(
+                "and {} more unknown or misplaced keys (the first {MAX_UNKNOWN_REPORTED} are listed)",
+                unknown - MAX_UNKNOWN_REPORTED
+            ),
+            location: None,
+        });
+    }
+}
+
+/// [`check_unknown_keys`] under `prefix`; problems past [`MAX_UNKNOWN_REPORTED`] are pushed
+/// without their location and suggestion (they are only counted).
+fn walk_keys(
+    t: &toml::Table,
+    prefix: &str,
+    known: &[String],
+    text: &str,
+    out: &mut Vec<InputProblem>,
+) {
+    {
+        let walk = walk_keys;
         for (k, v) in t {
+            let cheap = out.len() >= MAX_UNKNOWN_REPORTED;
+            if k.contains('.') {
+                out.push(if cheap {
+                    InputProblem {
+                        key: k.clone(),
+                        value: String::new(),
+                        message: String::new(),
+                        location: None,
+                    }
+                } else {
+                    dotted_name_problem(prefix, k, text)
+                });
+                continue;
+            }
             let path = if prefix.is_empty() {
                 k.clone()
             } else {
@@ -276,6 +342,12 @@ pub fn check_unknown_keys(table: &toml::Table, text: &str, out: &mut Vec<InputPr
                         location: locate_key(text, &path),
                     });
                 }
+                _ if cheap => out.push(InputProblem {
+                    key: path.clone(),
+                    value: String::new(),
+                    message: "unknown key".into(),
+                    location: None,
+                }),
                 _ => {
                     let hint = nearest_key(&path)
                         .map(|n| format!(" (did you mean `{n}`?)"))
@@ -290,7 +362,6 @@ pub fn check_unknown_keys(table: &toml::Table, text: &str, out: &mut Vec<InputPr
             }
         }
     }
-    walk(table, "", &known, text, out);
 }
 
 /// The TOML type a key expects.

@@ -56,6 +56,7 @@ pub mod spec;
 pub mod stiffness;
 pub mod tolerance;
 pub mod validation;
+pub mod work;
 
 // The curated API: what a front end (the CLI, the Python package, a user's program) needs, at the
 // crate root. The modules stay public for the specialised pieces (the fits, the integrators).

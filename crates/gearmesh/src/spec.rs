@@ -1390,11 +1390,22 @@ fn check_kinematics(c: &mut Collector, pair: &GearPair, center_given: bool) {
                 shown(((pair.s_e - pair.s_a) * 1e3 * 1e4).round() / 1e4)
             ),
         );
-    } else if pair.contact_ratio < 1.0 {
+    } else if pair.total_contact_ratio() < 1.0 {
+        // Continuous meshing needs the total contact ratio ε_γ = ε_α + ε_β ≥ 1 (ISO 21771:2007
+        // §5.4.5); for a spur pair ε_β = 0 and ε_γ = ε_α.
+        let eb = pair.helix.overlap_ratio;
         c.push(
             "pair",
-            format!("contact ratio {:.4}", pair.contact_ratio),
-            "the gears cannot mesh continuously: the contact ratio must be at least 1",
+            if eb > 0.0 {
+                format!(
+                    "total contact ratio ε_γ = ε_α + ε_β = {:.4} + {eb:.4} = {:.4}",
+                    pair.contact_ratio,
+                    pair.total_contact_ratio()
+                )
+            } else {
+                format!("contact ratio {:.4}", pair.contact_ratio)
+            },
+            "the gears cannot mesh continuously: the (total) contact ratio must be at least 1",
         );
     } else if pair.contact_ratio >= MAX_CONTACT_RATIO {
         c.push(
@@ -1405,9 +1416,27 @@ fn check_kinematics(c: &mut Collector, pair: &GearPair, center_given: bool) {
     }
 }
 
+/// Largest input text (bytes): 8 MiB. A real input is a few kB; with per-tooth charts of a
+/// thousand-tooth gear it stays well below 1 MiB. The TOML value tree takes about 60 bytes of
+/// memory per byte of a long array, so the bound keeps parsing under about half a GB.
+pub const MAX_INPUT_BYTES: usize = 8 << 20;
+
 /// Parses TOML text into an [`InputSpec`]; syntax and type errors carry line and column, and
-/// unknown keys are reported with the nearest known key.
+/// unknown keys are reported with the nearest known key. Text longer than [`MAX_INPUT_BYTES`]
+/// is refused before it is parsed.
 pub fn parse_toml(text: &str) -> Result<InputSpec, InputError> {
+    if text.len() > MAX_INPUT_BYTES {
+        return Err(InputError {
+            problems: vec![InputProblem {
+                key: "input".into(),
+                value: format!("{} bytes", text.len()),
+                message: format!(
+                    "is larger than the largest input gearmesh reads, {MAX_INPUT_BYTES} bytes (8 MiB; a real input is a few kB): check that this is the gear input file"
+                ),
+                location: None,
+            }],
+        });
+    }
     let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
     let mut problems = Vec::new();
     crate::keys::check_unknown_keys(&table, text, &mut problems);

@@ -580,12 +580,7 @@ fn ring_dynamics_uses_the_rim_annulus() {
     let text = ring_toml("", "") + "[dynamics]\nspeed_rpm = 1500.0\n";
     let spec = gearmesh::spec::parse_toml(&text).unwrap();
     let a = Analysis::try_from(&spec).unwrap();
-    let cfg = spec
-        .dynamics
-        .as_ref()
-        .unwrap()
-        .resolve(a.pair(), a.deviations(), a.sweep())
-        .unwrap();
+    let cfg = spec.dynamics.as_ref().unwrap().resolve(&a).unwrap();
     let (r, ro, w) = (40e-3, 48e-3, 20e-3);
     let j = 7850.0 * PI * (ro * ro - r * r) * w * (ro * ro + r * r) / 2.0;
     assert!(

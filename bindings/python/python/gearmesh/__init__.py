@@ -17,7 +17,7 @@ command and returned as numpy arrays (SI units: m, N, N/m; angles in degrees).
 
 A file with a ``[study]`` or ``[tolerance]`` table gives a :class:`StudyResult` or
 :class:`ToleranceResult`; ``run_many(configs, client=None)`` runs many designs on all cores or
-on a Dask cluster.
+on a Dask cluster and keeps every design's result or its error, by index.
 
 Bad input raises ``ValueError`` with the CLI's message; a solver failure ``RuntimeError``.
 """
@@ -34,7 +34,7 @@ from ._gearmesh import (
     dynamics,
 )
 from ._gearmesh import run as _run
-from ._many import run_many
+from ._many import BatchResult, DesignFailure, run_many
 from ._study import StudyResult, ToleranceResult, wrap as _wrap
 
 
@@ -47,6 +47,8 @@ def run(config: Any = None) -> Union[Result, StudyResult, ToleranceResult]:
 
 
 __all__ = [
+    "BatchResult",
+    "DesignFailure",
     "Dynamics",
     "GearPair",
     "GearmeshWarning",

@@ -299,18 +299,33 @@ impl DynamicsSpec {
         out
     }
 
-    /// Validates the table against the pair, deviations and sweep of a validated analysis
-    /// (defaults from its geometry): `spec.resolve(a.pair(), a.deviations(), a.sweep())`.
+    /// Validates the table against a validated analysis (defaults from its geometry): the fixed
+    /// ranges of [`Self::problems`], then the physical rules of [`physical_problems`] (bearings
+    /// that hold the gears in mesh, bodies no lighter than a thousandth of their steel disks, a
+    /// bounded number of time steps).
     pub fn resolve(
         &self,
-        pair: &GearPair,
-        deviations: &Deviations,
-        sweep: &Sweep,
+        analysis: &crate::Analysis,
     ) -> Result<DynamicsConfig, crate::problems::InputError> {
         let problems = self.problems();
         if !problems.is_empty() {
             return Err(crate::problems::InputError { problems });
         }
+        let config = self.resolve_checked(analysis.pair(), analysis.deviations(), analysis.sweep());
+        let problems = physical_problems(self, &config, analysis.pair(), analysis.torque());
+        if !problems.is_empty() {
+            return Err(crate::problems::InputError { problems });
+        }
+        Ok(config)
+    }
+
+    /// The configuration of a table whose fixed ranges hold, for the pair, deviations and sweep.
+    fn resolve_checked(
+        &self,
+        pair: &GearPair,
+        deviations: &Deviations,
+        sweep: &Sweep,
+    ) -> DynamicsConfig {
         let (speeds_rpm, is_sweep) = match &self.speed_rpm {
             Some(Speeds::One(s)) => (vec![*s], false),
             Some(Speeds::Many(v)) => (v.clone(), true),
@@ -350,7 +365,7 @@ impl DynamicsSpec {
             .flatten()
             .map(|r| r.amplitude * 1e6)
             .fold(0.0, f64::max);
-        Ok(DynamicsConfig {
+        DynamicsConfig {
             speeds_rpm,
             is_sweep,
             model: DynamicModel {
@@ -377,6 +392,104 @@ impl DynamicsSpec {
                 profile_um: self.iso_profile_deviation_um,
                 tip_relief_um: self.iso_tip_relief_um.unwrap_or(relief),
             },
-        })
+        }
     }
+}
+
+/// Largest static deflection of a bearing under the mesh force, F/k_b, as a fraction of the
+/// module: the tooth rule of `validation::guards` (`MAX_DEFLECTION_MODULE`, 0.2·m). A bearing
+/// that gives way further moves the gears out of mesh, which the model (gears on their centres,
+/// small translations) does not describe: the reported 1e-6 N/m gave a DTE of 90 m.
+pub const MAX_BEARING_DEFLECTION_MODULE: f64 = crate::validation::guards::MAX_DEFLECTION_MODULE;
+
+/// Smallest inertia or mass of a gear body as a fraction of its solid steel disk (bore to pitch
+/// circle, [`disk_inertia`]): 1/1000. A polymer disk (ρ ≈ 1000 kg/m³) is 1/8 of the steel one and a
+/// lightened web rarely below 1/3; a thousandth is no gear, and a mesh mode that fast makes the
+/// time step vanish (the reported 1e-300 kg·m²).
+pub const MIN_BODY_FRACTION: f64 = 1e-3;
+
+/// Most time steps a dynamics run may take over all its speeds (counted at the least: settling
+/// plus recorded revolutions × z_p × steps per mesh cycle): 10¹⁰, about half an hour of one core
+/// at the measured 0.15–0.2 µs per step (BENCHMARKS.md).
+pub const MAX_DYNAMICS_STEPS: f64 = 1e10;
+
+/// Time per step for the estimate in the refusal (s; BENCHMARKS.md, torsional model).
+const SECONDS_PER_STEP: f64 = 0.2e-6;
+
+/// The physical rules on a resolved configuration under pinion torque `torque` (N·m).
+pub fn physical_problems(
+    spec: &DynamicsSpec,
+    cfg: &DynamicsConfig,
+    pair: &GearPair,
+    torque: f64,
+) -> Vec<InputProblem> {
+    let mut out = Vec::new();
+    let push = |out: &mut Vec<InputProblem>, key: &str, value: String, message: String| {
+        out.push(InputProblem {
+            key: format!("dynamics.{key}"),
+            value,
+            message,
+            location: None,
+        })
+    };
+    let m = pair.module;
+    let force = pair.mesh_force(torque);
+    if let Some(b) = &cfg.model.bearings {
+        let k_min = force / (MAX_BEARING_DEFLECTION_MODULE * m);
+        if b.stiffness < k_min {
+            push(&mut out, "bearing_stiffness_n_per_m", format!("{}", b.stiffness), format!(
+                "lets each bearing deflect by F/k_b = {:.4e} µm under the mesh force F = {force:.1} N, more than {MAX_BEARING_DEFLECTION_MODULE}·m = {:.1} µm: the gears would leave the mesh; give at least {k_min:.3e} N/m (rolling bearings: 1e8–1e9 N/m)",
+                force / b.stiffness * 1e6,
+                MAX_BEARING_DEFLECTION_MODULE * m * 1e6
+            ));
+        }
+    }
+    let w = pair.face_width;
+    for (name, g, inertia, mass) in [
+        (
+            "pinion",
+            &pair.pinion,
+            spec.pinion_inertia_kg_m2,
+            spec.pinion_mass_kg,
+        ),
+        (
+            "gear",
+            &pair.gear,
+            spec.gear_inertia_kg_m2,
+            spec.gear_mass_kg,
+        ),
+    ] {
+        let (inner, outer) = g.body_annulus();
+        let (j_disk, m_disk) = (
+            disk_inertia(STEEL_DENSITY, outer, inner, w),
+            disk_mass(STEEL_DENSITY, outer, inner, w),
+        );
+        if let Some(j) = inertia.filter(|j| *j < MIN_BODY_FRACTION * j_disk) {
+            push(&mut out, &format!("{name}_inertia_kg_m2"), format!("{j}"), format!(
+                "is below {MIN_BODY_FRACTION} × the solid steel disk of this gear (J = {j_disk:.4e} kg·m²): no gear body is that light (a polymer disk is about 1/8); check the value and its unit (kg·m²)"
+            ));
+        }
+        if cfg.model.bearings.is_some() {
+            if let Some(v) = mass.filter(|v| *v < MIN_BODY_FRACTION * m_disk) {
+                push(&mut out, &format!("{name}_mass_kg"), format!("{v}"), format!(
+                    "is below {MIN_BODY_FRACTION} × the solid steel disk of this gear ({m_disk:.4e} kg): no gear body is that light; check the value and its unit (kg)"
+                ));
+            }
+        }
+    }
+    let steps = cfg.speeds_rpm.len() as f64
+        * (cfg.settings.max_settling_revolutions + cfg.settings.revolutions)
+        * f64::from(pair.pinion.teeth)
+        * cfg.settings.steps_per_mesh_cycle as f64;
+    if steps > MAX_DYNAMICS_STEPS {
+        push(&mut out, "max_settling_revolutions", format!("{}", cfg.settings.max_settling_revolutions), format!(
+            "with {} speeds, {} recorded revolutions, z_p = {} and {} steps per mesh cycle the run may take {steps:.3e} time steps, about {:.1} h of one core, more than the {MAX_DYNAMICS_STEPS:e} steps gearmesh runs: reduce the speeds, max_settling_revolutions, revolutions or steps_per_mesh_cycle",
+            cfg.speeds_rpm.len(),
+            cfg.settings.revolutions,
+            pair.pinion.teeth,
+            cfg.settings.steps_per_mesh_cycle,
+            steps * SECONDS_PER_STEP / 3600.0
+        ));
+    }
+    out
 }

@@ -143,13 +143,17 @@ pub(super) fn validate_spalls(
             Range::left_open(0.0, w_mm),
             "mm (at most the face width)",
         );
+        // A pit at most as deep as the largest deviation of the flank (half a module, the
+        // deviation rule of validation::guards): deeper it is no longer a flank of the tooth.
+        let depth_bound_um = (crate::validation::guards::MAX_DEVIATION_MODULE * pair.module * 1e6)
+            .min(const { crate::keys::range("{gear}.spall.depth_um") }.hi());
         let depth = match sp.depth_um {
             None => None,
             Some(d) => c.number(
                 &key("depth_um"),
                 d,
-                const { crate::keys::range("{gear}.spall.depth_um") },
-                "µm",
+                Range::left_open(0.0, depth_bound_um),
+                &format!("µm (at most half the module, {depth_bound_um:.1} µm: deeper is no longer a pit in the flank)"),
             ),
         };
         if let Some(wd) = width {
@@ -203,7 +207,9 @@ pub(super) fn validate_broken(
         Side::Gear => pair.radius_at(Side::Gear, pair.s_e - pair.base_pitch),
     };
     let height = g.tip_radius - g.root_radius;
-    let f_max = if pair.contact_ratio >= 2.0 {
+    // With a total contact ratio ε_γ = ε_α + ε_β ≥ 2 two other tooth pairs carry the load at
+    // every instant, whatever is missing of one tooth (helical pairs: over the face).
+    let f_max = if pair.total_contact_ratio() >= 2.0 {
         1.0
     } else {
         ((g.tip_radius - r_needed) / height).clamp(0.0, 1.0)
@@ -237,8 +243,8 @@ pub(super) fn validate_broken(
                     key("fraction"),
                     f,
                     format!(
-                        "leaves positions where no tooth is in contact (contact ratio {:.4} < 2: the tooth must reach radius {:.4} mm, so fraction ≤ {f_max:.4}); contact outside the path of contact is not modelled",
-                        pair.contact_ratio,
+                        "leaves positions where no tooth is in contact (total contact ratio ε_γ = {:.4} < 2: the tooth must reach radius {:.4} mm, so fraction ≤ {f_max:.4}); contact outside the path of contact is not modelled",
+                        pair.total_contact_ratio(),
                         r_needed * 1e3
                     ),
                 );

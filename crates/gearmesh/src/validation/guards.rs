@@ -3,8 +3,9 @@
 //!
 //! * **Material**: Young's modulus within the range of engineering gear materials
 //!   ([`MODULUS_RANGE_MPA`]), which catches GPa or Pa typed into the MPa field.
-//! * **Deviations**: every deviation (tip relief, harmonic profile error, tabulated deviation)
-//!   at most [`MAX_DEVIATION_MODULE`]·m.
+//! * **Deviations**: every deviation (tip relief, harmonic profile error, tabulated deviation,
+//!   of the gear and of every per-tooth override; pitch deviations, runout and the depth of a
+//!   spall where they are read) at most [`MAX_DEVIATION_MODULE`]·m.
 //! * **Compliances**: every fitted compliance along the path of contact (bending, shear, axial,
 //!   fillet-foundation of each tooth; the coupling of adjacent pairs) finite and positive, and
 //!   the structural compliance matrix of two adjacent pairs positive definite; outside its fitted
@@ -145,6 +146,34 @@ pub fn check_deviations(out: &mut Vec<InputProblem>, pair: &GearPair, d: &Deviat
             }
         }
     }
+    // Per-tooth flank overrides (validated in list order, so index k is the k-th table).
+    for (name, teeth) in [("pinion", &d.pinion_teeth), ("gear", &d.gear_teeth)] {
+        for (k, o) in teeth.overrides.iter().enumerate() {
+            if let Some(r) = &o.relief {
+                if !within(r.amplitude, max) {
+                    out.push(problem(
+                        format!("{name}.tooth[{k}].tip_relief.amplitude_um"),
+                        r.amplitude * 1e6,
+                        msg(&format!("the relief amplitude of tooth {}", o.tooth)),
+                    ));
+                }
+            }
+            if let Some(t) = &o.table {
+                if let Some((i, v)) = t
+                    .deviation
+                    .iter()
+                    .enumerate()
+                    .find(|(_, v)| !within(**v, max))
+                {
+                    out.push(problem(
+                        format!("{name}.tooth[{k}].profile_deviation.deviation_um[{i}]"),
+                        v * 1e6,
+                        msg(&format!("every tabulated deviation of tooth {}", o.tooth)),
+                    ));
+                }
+            }
+        }
+    }
     for (i, h) in d.profile_error.iter().enumerate() {
         if !within(h.amplitude, max) {
             out.push(problem(
@@ -269,17 +298,25 @@ pub fn check_prepared(out: &mut Vec<InputProblem>, torque: f64, prepared: &Prepa
             let cl = c.pinion_at_later + c.gear_at_later;
             let off = 0.5 * (ce + cl);
             let det = a * b - off * off;
-            let finite = [
+            // Coupling through the body only adds deflection (it softens the mesh): every
+            // coupling compliance ≥ 0, besides finite.
+            let terms = [
                 c.pinion_at_earlier,
                 c.pinion_at_later,
                 c.gear_at_earlier,
                 c.gear_at_later,
-            ]
-            .iter()
-            .all(|v| v.is_finite());
-            (!(finite && a > 0.0 && b > 0.0 && det > 0.0)).then_some((s, ce, cl, a, b))
+            ];
+            let physical = terms.iter().all(|v| v.is_finite() && *v >= 0.0);
+            (!(physical && a > 0.0 && b > 0.0 && det > 0.0)).then(|| {
+                let negative = terms
+                    .iter()
+                    .zip(["pinion", "pinion", "gear", "gear"])
+                    .find(|(v, _)| **v < 0.0)
+                    .map(|(v, side)| (side, *v));
+                (s, ce, cl, a, b, negative)
+            })
         });
-        if let Some((s, ce, cl, a, b)) = bad {
+        if let Some((s, ce, cl, a, b, negative)) = bad {
             compliances_ok = false;
             let out_of_range: Vec<String> = [Side::Pinion, Side::Gear]
                 .iter()
@@ -298,13 +335,17 @@ pub fn check_prepared(out: &mut Vec<InputProblem>, torque: f64, prepared: &Prepa
                 "model.coupling".into(),
                 "true",
                 format!(
-                    "the coupling fit of Xie et al. (2018){} gives a non-physical coupling of adjacent pairs at s = {:.4} mm (coupling {ce:.4e} and {cl:.4e} m/N against pair compliances {a:.4e} and {b:.4e} m/N: the compliance matrix is not positive definite): set model.coupling = false, or bring hf = R_f/r_int and θf into 2 ≤ hf ≤ 5, 0.04 ≤ θf ≤ 0.08",
+                    "the coupling fit of Xie et al. (2018){} gives a non-physical coupling of adjacent pairs at s = {:.4} mm (coupling {ce:.4e} and {cl:.4e} m/N against pair compliances {a:.4e} and {b:.4e} m/N: {}): set model.coupling = false, or bring hf = R_f/r_int and θf into 2 ≤ hf ≤ 5, 0.04 ≤ θf ≤ 0.08",
                     if out_of_range.is_empty() {
                         String::new()
                     } else {
                         format!(", extrapolated outside its fitted range ({})", out_of_range.join("; "))
                     },
-                    s * 1e3
+                    s * 1e3,
+                    match negative {
+                        Some((side, v)) => format!("the {side} body coupling {v:.4e} m/N is negative, which would stiffen the mesh; coupling through the body can only soften it"),
+                        None => "the compliance matrix is not positive definite".to_string(),
+                    }
                 ),
             ));
         }

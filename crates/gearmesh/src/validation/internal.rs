@@ -14,8 +14,8 @@ use crate::problems::InputProblem;
 /// (KHK Technical Reference, internal gears; Colbourne, *The Geometry of Involute Gears*, 1987):
 /// the angle by which the ring's tooth tip has passed the point where the two tip circles cross
 /// when the pinion's tip corner, leaving the mesh, reaches it. `None` when the tip circles do not
-/// cross (the pinion's tip circle lies inside the ring's: no interference possible) or a tip circle
-/// lies inside its base circle. Checked against rolling the teeth through the mesh
+/// cross (see [`tip_circle_overlap`] for the one way that happens in a mesh) or a tip circle lies
+/// inside its base circle. Checked against rolling the teeth through the mesh
 /// (`crates/gearmesh/tests/internal.rs`).
 pub fn trochoid_margin(pair: &GearPair) -> Option<f64> {
     let (p, g) = (&pair.pinion, &pair.gear);
@@ -33,6 +33,22 @@ pub fn trochoid_margin(pair: &GearPair) -> Option<f64> {
     let margin = theta1 * f64::from(p.teeth) / f64::from(g.teeth) + inv_w - inv_a2 - theta2;
     // NaN when a tip circle lies inside its base circle (refused by the tooth-form checks).
     margin.is_finite().then_some(margin)
+}
+
+/// How far the pinion's tip circle reaches beyond the ring's tip circle all around (m), when the
+/// ring's tip circle lies wholly inside the pinion's: r_a1 − a − r_a2 > 0. Then every ring tooth,
+/// wherever it stands, reaches into the pinion's tip circle, and the pinion's tip corners cut
+/// through the ring's tips on every revolution (rolling the teeth shows the overlap; the tip
+/// circles never cross, so the trochoid formula has no crossing point to measure from). Seen
+/// with tooth differences of one (30/31 … 100/101, ring h_a* 0.9, x −0.25). `None` otherwise.
+pub fn tip_circle_overlap(pair: &GearPair) -> Option<f64> {
+    let (ra1, ra2, a) = (
+        pair.pinion.tip_radius,
+        pair.gear.tip_radius,
+        pair.center_distance,
+    );
+    let overlap = ra1 - a - ra2;
+    (pair.is_internal() && overlap > 0.0).then_some(overlap)
 }
 
 /// Checks an internal pair: the pinion tip must meet the ring on its involute (inside its root
@@ -57,7 +73,20 @@ pub(crate) fn check_internal(out: &mut Vec<InputProblem>, pair: &GearPair) {
             location: None,
         });
     }
-    if let Some(margin) = trochoid_margin(pair) {
+    if let Some(overlap) = tip_circle_overlap(pair) {
+        out.push(InputProblem {
+            key: "gear.teeth".into(),
+            value: g.teeth.to_string(),
+            message: format!(
+                "with pinion.teeth = {}: the ring's tip circle (r_a2 = {:.4} mm) lies wholly inside the pinion's tip circle (it reaches r_a1 − a = {:.4} mm from the ring's centre), so the teeth overlap by {:.4} mm all around (tip interference, docs/model.md §24.2); use a larger tooth difference, a shorter pinion addendum or a larger ring profile shift",
+                pair.pinion.teeth,
+                g.tip_radius * 1e3,
+                (pair.pinion.tip_radius - pair.center_distance) * 1e3,
+                overlap * 1e3
+            ),
+            location: None,
+        });
+    } else if let Some(margin) = trochoid_margin(pair) {
         if margin < 0.0 {
             out.push(InputProblem {
                 key: "gear.teeth".into(),
