@@ -187,3 +187,15 @@ def test_shared_lists_cannot_expand_without_bound():
     cfg["profile_error"] = {"harmonics": node}
     with pytest.raises(ValueError, match="more than 2000000 values"):
         gearmesh.run(cfg)
+
+
+def test_a_dict_key_with_a_dot_is_refused_not_dropped():
+    # Regression (issue 22): cfg["load.torque_nm"] ran at the default 40 N·m without a word.
+    cfg = gearmesh.default_config()
+    cfg["load.torque_nm"] = 400.0
+    with pytest.raises(ValueError, match="name contains a dot"):
+        gearmesh.run(cfg)
+    cfg = gearmesh.default_config()
+    cfg["pinion"]["tip_relief.amplitude_um"] = 10.0
+    with pytest.raises(ValueError, match=r"pinion\.tip_relief\.amplitude_um"):
+        gearmesh.run(cfg)

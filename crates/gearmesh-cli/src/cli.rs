@@ -583,7 +583,15 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
         let mut csv = TableStream::new(
             staging.create(&study_name)?,
             args.format.tables(),
-            export::StudyTable { pair_columns: cols },
+            export::StudyTable {
+                pair_columns: cols,
+                numeric_values: loaded.variants.iter().all(|v| {
+                    matches!(
+                        v.value,
+                        Some(toml::Value::Integer(_) | toml::Value::Float(_))
+                    )
+                }),
+            },
         )
         .with_context(|| format!("writing {study_name}"))?;
         for v in &loaded.variants {
@@ -706,6 +714,21 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
     for n in &notes {
         eprintln!("warning: {n}");
     }
+    if args.format == Format::Json {
+        // The requested output, printed with --quiet too (which silences only the progress,
+        // the summary line and the warnings). Streamed from the file, never read into memory
+        // whole (it can be GBs).
+        let f = std::fs::File::open(args.out.join("result.json"))
+            .context("reading result.json back")?;
+        match std::io::copy(&mut std::io::BufReader::new(f), out) {
+            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                return Err(anyhow::Error::from(e)
+                    .context("printing result.json")
+                    .into())
+            }
+            _ => {}
+        }
+    }
     if !args.quiet {
         let mut warned: Vec<&gearmesh::Warning> = Vec::new();
         for w in results.iter().flat_map(|r| &r.warnings) {
@@ -718,20 +741,7 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
             eprintln!("warning: {w}");
         }
         let text = match (args.format, &loaded.study) {
-            (Format::Json, _) => {
-                // Streamed from the file, never read into memory whole (it can be GBs).
-                let f = std::fs::File::open(args.out.join("result.json"))
-                    .context("reading result.json back")?;
-                match std::io::copy(&mut std::io::BufReader::new(f), out) {
-                    Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-                        return Err(anyhow::Error::from(e)
-                            .context("printing result.json")
-                            .into())
-                    }
-                    _ => {}
-                }
-                String::new()
-            }
+            (Format::Json, _) => String::new(),
             (Format::Csv | Format::Parquet, None) => {
                 let s = &results[0].summary;
                 let tol = tolerance.as_ref().map(tolerance_line).unwrap_or_default();

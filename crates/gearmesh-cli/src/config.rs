@@ -158,6 +158,9 @@ fn locate(text: &str, key: &str) -> Option<(usize, usize)> {
     None
 }
 
+/// Tables that run once per run, for the first variant of a study: their keys cannot be studied.
+const ONCE_PER_RUN: [&str; 2] = ["tolerance.", "dynamics."];
+
 /// Parses and validates the `[study]` table against the known keys.
 pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputProblem>> {
     let mut problems = Vec::new();
@@ -180,7 +183,37 @@ pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputPr
     }
     let known = gearmesh::keys::known_keys();
     let check_key = |name: &str, v: &toml::Value, problems: &mut Vec<InputProblem>| match v {
+        toml::Value::String(k) if ONCE_PER_RUN.iter().any(|t| k.starts_with(t)) => {
+            problems.push(problem(
+                name,
+                format!("{k:?}"),
+                format!(
+                    "cannot be varied by a study: the [{}] table runs once per run, for the first variant; vary it in separate runs",
+                    k.split('.').next().unwrap_or_default()
+                ),
+                text,
+            ));
+            None
+        }
         toml::Value::String(k) if known.iter().any(|kk| kk == k) => Some(k.clone()),
+        toml::Value::String(k) if known.iter().any(|kk| kk.starts_with(&format!("{k}."))) => {
+            let examples: Vec<&str> = known
+                .iter()
+                .filter(|kk| kk.starts_with(&format!("{k}.")))
+                .take(3)
+                .map(String::as_str)
+                .collect();
+            problems.push(problem(
+                name,
+                format!("{k:?}"),
+                format!(
+                    "names a table, not a key: give one of its keys, e.g. {}",
+                    examples.join(", ")
+                ),
+                text,
+            ));
+            None
+        }
         toml::Value::String(k) => {
             let hint = gearmesh::keys::nearest_key(k)
                 .map(|n| format!(" (did you mean `{n}`?)"))
@@ -313,17 +346,8 @@ pub fn study_name(keys: &[String]) -> String {
 /// True when `key` holds an integer in the input (teeth, positions): integer study values stay
 /// integers there and become floats everywhere else (so `values = [20, 40]` works for torque).
 fn is_integer_key(key: &str) -> bool {
-    let table = toml::Table::try_from(InputSpec::paper_table1()).unwrap_or_default();
-    matches!(get_path(&table, key), Some(toml::Value::Integer(_)))
-}
-
-fn get_path<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
-    let mut parts = key.split('.');
-    let mut v = table.get(parts.next()?)?;
-    for p in parts {
-        v = v.as_table()?.get(p)?;
-    }
-    Some(v)
+    // The key table's types (keys not in the default input too: model.slices, tolerance.samples).
+    gearmesh::keys::expected_type(key) == Some(gearmesh::keys::Expected::Integer)
 }
 
 /// Writes `value` at dotted `key` in `table`, creating tables on the way.
@@ -474,6 +498,26 @@ mod tests {
         let e = load_text(&text).unwrap_err().to_string();
         assert!(e.contains("did you mean `load.torque_nm`?"), "{e}");
         assert!(e.contains("line 12"), "{e}");
+    }
+
+    #[test]
+    fn a_study_of_a_table_or_a_once_per_run_key_says_why() {
+        // Issue 22: `key = "pinion"` suggested `pinion`; a study of tolerance.samples reported
+        // a type error (its integer values became floats).
+        let text = format!("{BASE}[study]\nkey = \"pinion\"\nvalues = [1]\n");
+        let e = load_text(&text).unwrap_err().to_string();
+        assert!(
+            e.contains("names a table, not a key: give one of its keys, e.g. pinion.teeth"),
+            "{e}"
+        );
+        let text = format!("{BASE}[study]\nkey = \"tolerance.samples\"\nvalues = [10, 20]\n");
+        let e = load_text(&text).unwrap_err().to_string();
+        assert!(e.contains("the [tolerance] table runs once per run"), "{e}");
+        assert!(!e.contains("invalid type"), "{e}");
+        // An integer key that the default input leaves out keeps integer values.
+        let text = format!("{BASE}[study]\nkey = \"model.slices\"\nvalues = [2, 4]\n");
+        let loaded = load_text(&text).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(loaded.variants.len(), 2);
     }
 
     #[test]

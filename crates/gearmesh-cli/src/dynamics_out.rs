@@ -69,12 +69,17 @@ pub fn run(
         Some(config.history_index),
     )
     .map_err(anyhow::Error::from)?;
+    let undamped = if config.model.damping_ratio == 0.0 {
+        " (dynamics.damping_ratio = 0: an undamped response does not settle; 0.02–0.1 is typical of gear meshes)"
+    } else {
+        ""
+    };
     let warnings = results
         .iter()
         .filter(|r| !r.steady)
         .map(|r| {
             format!(
-                "dynamics at {} rpm: no steady state within {} settling revolutions (dynamics.max_settling_revolutions); the recorded response may still be transient, quasi-periodic or chaotic",
+                "dynamics at {} rpm: no steady state within {} settling revolutions (dynamics.max_settling_revolutions); the recorded response may still be transient, quasi-periodic or chaotic{undamped}",
                 num(r.speed_rpm),
                 num(config.settings.max_settling_revolutions)
             )
@@ -216,12 +221,23 @@ pub fn summary_json(run: &DynamicsRun) -> serde_json::Value {
     })
 }
 
+/// Code of the warning of a speed without a steady state in summary.json's `warnings`.
+pub const DYNAMICS_NOT_STEADY: &str = "dynamics_not_steady";
+
 fn add_to_summary(staging: &Staging, run: &DynamicsRun) -> anyhow::Result<()> {
     let path = staging.path("summary.json");
     let text = std::fs::read_to_string(&path)?;
     let mut doc: serde_json::Value = serde_json::from_str(&text)?;
     if let Some(o) = doc.as_object_mut() {
         o.insert("dynamics".into(), summary_json(run));
+        // Every warning of the run in the one list of summary.json, with its code.
+        if let Some(list) = o.get_mut("warnings").and_then(|w| w.as_array_mut()) {
+            list.extend(
+                run.warnings
+                    .iter()
+                    .map(|m| serde_json::json!({ "code": DYNAMICS_NOT_STEADY, "message": m })),
+            );
+        }
     }
     // The staging folder and its summary.json are this run's own (files are created exclusively).
     std::fs::remove_file(&path)?;

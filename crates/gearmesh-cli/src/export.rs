@@ -247,6 +247,9 @@ fn path_pair_columns(p: &GearPair) -> usize {
 pub struct StudyTable {
     /// Load-share columns (the most of any variant).
     pub pair_columns: usize,
+    /// Every study value is a number: the `value` column is a float column (Parquet) instead
+    /// of text.
+    pub numeric_values: bool,
 }
 
 /// One position of one study variant.
@@ -278,6 +281,7 @@ impl Columns for StudyTable {
             .iter()
             .map(|&n| match n {
                 "variant" | "index" | "loaded_pairs" => Column::int(n),
+                "value" if self.numeric_values => Column::float(n),
                 "value" => Column::text(n),
                 _ => Column::float(n),
             })
@@ -291,9 +295,12 @@ impl Rows<StudyRow<'_>> for StudyTable {
     fn rows(&self, s: &StudyRow<'_>, chunk: &mut Chunk) {
         let (p, r) = (s.point, &s.point.result);
         let mut row = chunk.row();
-        row.int(s.variant as i64)
-            .text(s.value)
-            .int(p.index as i64)
+        row.int(s.variant as i64);
+        match s.value.parse::<f64>() {
+            Ok(v) if self.numeric_values && v.is_finite() => row.float(v),
+            _ => row.text(s.value),
+        };
+        row.int(p.index as i64)
             .float(p.theta.to_degrees())
             .float(r.k_mesh)
             .float(r.nste * 1e6)

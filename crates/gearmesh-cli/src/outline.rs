@@ -141,7 +141,7 @@ fn escape(t: &str) -> String {
 /// Wiring for `gearmesh check CONFIG --tooth-outline DIR`: after validating the input into an
 /// [`Analysis`], call `outline::write_tooth_outlines(&analysis, dir)`.
 pub fn write_tooth_outlines(analysis: &Analysis, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
-    let staging = Staging::new(dir, COMMAND)?;
+    let staging = Staging::new_for(dir, COMMAND, "--tooth-outline")?;
     let mut written = Vec::new();
     let gears: [(&str, &Gear); 2] = [
         ("pinion", &analysis.pair().pinion),

@@ -432,6 +432,12 @@ const LISTED_ENTRIES: usize = 5;
 /// Examines `target` without changing anything: nothing, an empty folder, an earlier result
 /// that matches its manifest exactly, or a refusal naming what does not match.
 fn classify(target: &Path) -> Result<Existing, OutputError> {
+    classify_for(target, "--out")
+}
+
+/// [`classify`] with the refusals naming the option that gave the folder (`--out`,
+/// `--tooth-outline`).
+fn classify_for(target: &Path, flag: &str) -> Result<Existing, OutputError> {
     let meta = match std::fs::symlink_metadata(target) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Existing::Nothing),
@@ -443,19 +449,19 @@ fn classify(target: &Path) -> Result<Existing, OutputError> {
             .map(|p| p.display().to_string())
             .unwrap_or_default();
         return Err(OutputError::Refused(format!(
-            "output path {t} is a symbolic link (to {to}): gearmesh never writes through links; give the folder itself (e.g. --out {to}/NAME or the resolved path)"
+            "output path {t} is a symbolic link (to {to}): gearmesh never writes through links; give the folder itself (e.g. {flag} {to}/NAME or the resolved path)"
         )));
     }
     if !meta.is_dir() {
         return Err(OutputError::Refused(format!(
-            "output path {t} exists and is not a folder: choose another --out"
+            "output path {t} exists and is not a folder: choose another {flag}"
         )));
     }
     // Never replace the working folder or one of its parents (`--out .`).
     if let (Ok(canonical), Ok(cwd)) = (target.canonicalize(), std::env::current_dir()) {
         if cwd.starts_with(&canonical) {
             return Err(OutputError::Refused(format!(
-                "output folder {t} is the working folder or one of its parents: choose a new folder for --out"
+                "output folder {t} is the working folder or one of its parents: choose a new folder for {flag}"
             )));
         }
     }
@@ -472,7 +478,7 @@ fn classify(target: &Path) -> Result<Existing, OutputError> {
     entries.sort_by(|a, b| a.0.cmp(&b.0));
     let refuse = |why: String| {
         OutputError::Refused(format!(
-            "output folder {t} exists and is not exactly an earlier gearmesh result ({why}): refusing to touch it; choose another --out, or move its files away yourself"
+            "output folder {t} exists and is not exactly an earlier gearmesh result ({why}): refusing to touch it; choose another {flag}, or move its files away yourself"
         ))
     };
     let manifest = entries
@@ -673,7 +679,12 @@ impl Staging {
     /// a target that is not nothing, an empty folder or an exact earlier result, takes the lock,
     /// removes stale staging folders of dead runs.
     pub fn new(target: &Path, command: &str) -> Result<Self, OutputError> {
-        classify(target)?;
+        Self::new_for(target, command, "--out")
+    }
+
+    /// [`Staging::new`] for a folder given by the option `flag` (named in the refusals).
+    pub fn new_for(target: &Path, command: &str, flag: &str) -> Result<Self, OutputError> {
+        classify_for(target, flag)?;
         let (parent, name) = parent_and_name(target);
         let mut created_parents = Vec::new();
         let mut p = parent.as_path();
@@ -698,7 +709,7 @@ impl Staging {
         staging.lock = Some(LockFile::acquire(&lock_path(target), target, &owner)?);
         staging.notes = recover_interrupted_replace(target, &parent, &name);
         // Under the lock: what is there now is what the commit will compare against.
-        staging.existing = classify(target)?;
+        staging.existing = classify_for(target, flag)?;
         remove_stale_partials(&parent, &name, &owner);
         let dir = parent.join(format!(".{name}.partial-{}-{}", owner.pid, staging.id));
         std::fs::create_dir(&dir).map_err(|e| io(e, format!("cannot create {}", dir.display())))?;

@@ -242,7 +242,7 @@ fn total_work_is_bounded() {
     assert_eq!(out.status.code(), Some(2));
     let e = text(&out.stderr);
     assert!(
-        e.contains("--max-positions = 1999: this run would solve 2000 positions (2000 in the sweeps over 2 variant(s))"),
+        e.contains("--max-positions = 1999: this run would solve 2000 positions of up to 3 contacts each (2 variant(s)), about 0 s of one core"),
         "{e}"
     );
     assert!(
@@ -289,8 +289,38 @@ fn total_work_is_bounded() {
     );
     assert_eq!(out.status.code(), Some(2));
     assert!(
-        text(&out.stderr).contains("would solve 4000 positions (1000 in the sweep over 1 variant(s), plus 3000 for the tolerance samples)"),
+        text(&out.stderr).contains("would solve 4000 positions of up to 3 contacts each (1 variant(s), tolerance samples included)"),
         "{}",
         text(&out.stderr)
+    );
+    // Issue 22: slices count. A 40-slice pair (3 pairs × 40 = 120 contacts) over 1000
+    // positions: 1000 × (1.5 µs + 3e-8 s × 120²) = 0.4335 s, the work of 289 000 spur positions.
+    std::fs::write(
+        dir.path().join("sliced.toml"),
+        GOOD.replace("= 24", "= 1000") + "[model]\nslices = 40\n",
+    )
+    .unwrap();
+    let out = gearmesh(
+        &[
+            "run",
+            "sliced.toml",
+            "--no-plots",
+            "-q",
+            "--max-positions",
+            "100000",
+        ],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let e = text(&out.stderr);
+    assert!(
+        e.contains("1000 positions of up to 120 contacts each"),
+        "{e}"
+    );
+    assert!(e.contains("the work of 289000 spur positions"), "{e}");
+    // 1000 × 150 B of mesh.csv + 1000 × 120 × 160 B of components.csv = 19.35 MB.
+    assert!(
+        e.contains("19 MB of tables (19 MB of them components.csv)"),
+        "{e}"
     );
 }

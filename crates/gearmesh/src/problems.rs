@@ -212,8 +212,16 @@ pub fn shown(v: f64) -> String {
     if !v.is_finite() || v == 0.0 {
         return format!("{v}");
     }
-    let rounded: f64 = format!("{v:.9e}").parse().unwrap_or(v);
-    format!("{rounded}")
+    let scientific = format!("{v:.9e}");
+    let rounded: f64 = scientific.parse().unwrap_or(v);
+    // Plain digits between 1e-6 and 1e15; beyond, the exponent form (1e308 is not written as
+    // 309 digits, and f64::MAX, whose rounding to 10 digits overflows, not as "inf").
+    if rounded.is_finite() && (1e-6..1e15).contains(&rounded.abs()) {
+        return format!("{rounded}");
+    }
+    let (mantissa, exponent) = scientific.split_once('e').unwrap_or((&scientific, "0"));
+    let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+    format!("{mantissa}e{exponent}")
 }
 
 pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {

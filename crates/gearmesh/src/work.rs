@@ -83,12 +83,12 @@ impl WorkEstimate {
     /// over the time of one spur position.
     pub fn position_equivalents(&self) -> u64 {
         (self.seconds / SECONDS_PER_SPUR_POSITION)
-            .ceil()
+            .round()
             .min(u64::MAX as f64) as u64
     }
 
-    /// "about 72 min of one core and 37.2 GB of tables" (the components table counted only
-    /// when `components` is true).
+    /// "about 72 min of one core and 37.4 GB of tables (37.3 GB of them components.csv)" (the
+    /// components table counted only when `components` is true).
     pub fn describe(&self, components: bool) -> String {
         let t = self.seconds;
         let time = if t < 120.0 {
@@ -98,6 +98,13 @@ impl WorkEstimate {
         } else {
             format!("{:.1} h", t / 3600.0)
         };
+        let size = |b: f64| {
+            if b >= 1e9 {
+                format!("{:.1} GB", b / 1e9)
+            } else {
+                format!("{:.0} MB", b / 1e6)
+            }
+        };
         let bytes = self.mesh_bytes
             + if components {
                 self.components_bytes
@@ -105,13 +112,10 @@ impl WorkEstimate {
                 0.0
             };
         format!(
-            "about {time} of one core and {:.1} GB of tables{}",
-            bytes / 1e9,
+            "about {time} of one core and {} of tables{}",
+            size(bytes),
             if components {
-                format!(
-                    " ({:.1} GB of them components.csv)",
-                    self.components_bytes / 1e9
-                )
+                format!(" ({} of them components.csv)", size(self.components_bytes))
             } else {
                 String::new()
             }

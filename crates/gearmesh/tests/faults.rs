@@ -13,6 +13,7 @@ use gearmesh::mesh_cycle::Span;
 use gearmesh::numerics::quadrature::AdaptiveGaussKronrod;
 use gearmesh::stiffness::crack::{
     centre_line_crack_depth, crack_tip_offset, cracked_beam_compliance, max_crack_depth,
+    min_section_half_thickness,
 };
 use gearmesh::{Analysis, InputSpec, SweepPoint};
 
@@ -666,6 +667,16 @@ fn a_crack_past_the_centre_line_continues_the_drop_without_a_jump() {
     let q0 = centre_line_crack_depth(g, angle) * 1e3;
     let qmax = max_crack_depth(g, angle) * 1e3;
     assert!(qmax > q0 * 1.05, "{q0} {qmax}");
+    // Issue 22: depths within 0.01 % of the geometric limit (h_c + h_min)/sin ν passed and then
+    // failed "not finite"; the 1 % ligament refuses them, and the deepest accepted crack solves.
+    let geometric = (0.5 * g.root_thickness + min_section_half_thickness(g)) / angle.sin() * 1e3;
+    for q in [0.99995 * geometric, 0.9999 * geometric] {
+        assert!(Analysis::try_from(&with_crack(table1_revolution(24), 3, q, 45.0)).is_err());
+    }
+    let deepest = points(&with_crack(table1_revolution(24), 3, 0.9999 * qmax, 45.0));
+    assert!(deepest
+        .iter()
+        .all(|p| p.result.k_mesh.is_finite() && p.result.k_mesh > 0.0));
     let run = |q: f64| points(&with_crack(table1_revolution(24), 3, q, 45.0));
     let gap = |x: &[SweepPoint], y: &[SweepPoint]| {
         x.iter()
@@ -709,7 +720,8 @@ fn a_crack_that_would_cut_the_tooth_off_is_refused_with_both_depths() {
         let (rb, a2, ra) = (g.base_radius, g.alpha2, g.tip_radius);
         let h = |al: f64| rb * (al.sin() + (a2 - al) * al.cos());
         let tip = -((ra * ra - rb * rb).sqrt() / rb - a2);
-        let hand = (0.5 * g.root_thickness + h(tip).min(h(a2))) / angle.sin() * 1e3;
+        // With the 1 % ligament of stiffness::crack::MIN_LIGAMENT_FRACTION.
+        let hand = (0.5 * g.root_thickness + 0.99 * h(tip).min(h(a2))) / angle.sin() * 1e3;
         assert!((qmax - hand).abs() < 1e-12, "{qmax} vs {hand}");
         let ok = Analysis::try_from(&with_crack(
             table1_revolution(24),
@@ -733,7 +745,7 @@ fn a_crack_that_would_cut_the_tooth_off_is_refused_with_both_depths() {
 
 #[test]
 fn past_the_centre_line_the_interpolants_agree_with_the_reference_evaluation() {
-    // Near the cut-off depth (1.95 mm of q_max = 1.977 mm at 45°) the compliance rises steeply
+    // Near the cut-off depth (1.95 mm of q_max = 1.9715 mm at 45°) the compliance rises steeply
     // towards the tip; the Chebyshev pieces of §16 must still match direct integration to 1e-8
     // relative in K_mesh, as for the healthy pair.
     let text = |evaluation: &str| {

@@ -20,7 +20,7 @@ fn problem<'a>(e: &'a InputError, key: &str) -> &'a gearmesh::spec::InputProblem
 #[test]
 fn a_quoted_key_with_a_dot_is_refused_not_dropped() {
     // Formerly: `"load.torque_nm" = 400.0` ran at the default 40 N·m without a word.
-    let e = refused(&format!("{BASE}\"load.torque_nm\" = 400.0\n"));
+    let e = refused(&format!("\"load.torque_nm\" = 400.0\n{BASE}"));
     let p = &e.problems[0];
     assert!(p.message.contains("name contains a dot"), "{e}");
     assert!(p.message.contains("load.torque_nm"), "{e}");
@@ -38,7 +38,7 @@ fn a_quoted_key_with_a_dot_is_refused_not_dropped() {
         "{e}"
     );
     // The unquoted dotted key is the real key and is read.
-    let a = Analysis::from_toml(&format!("{BASE}load.torque_nm = 80.0\n")).unwrap();
+    let a = Analysis::from_toml(&format!("load.torque_nm = 80.0\n{BASE}")).unwrap();
     assert_eq!(a.torque(), 80.0);
 }
 
@@ -47,7 +47,7 @@ fn unknown_keys_are_reported_in_linear_time_and_bounded_in_number() {
     // 20 000 unknown keys: formerly 5.5 s (each located in the whole text); now the first
     // MAX_UNKNOWN_REPORTED one by one and a count of the rest.
     let mut text = String::from(BASE);
-    text.push_str("[junk]\n");
+    text.push_str("[model]\n");
     for i in 0..20_000 {
         text.push_str(&format!("k{i} = 1\n"));
     }
@@ -57,7 +57,7 @@ fn unknown_keys_are_reported_in_linear_time_and_bounded_in_number() {
     let last = e.problems.last().unwrap();
     assert!(
         last.message
-            .contains(&format!("and {} more unknown", 20_000 - n + 1)),
+            .contains(&format!("and {} more unknown", 20_000 - n)),
         "{}",
         last.message
     );
@@ -157,8 +157,9 @@ fn per_tooth_overrides_obey_the_deviation_rule() {
             .iter()
             .find(|p| p.key.starts_with("pinion.tooth[0]"))
             .unwrap_or_else(|| panic!("{e}"));
+        // 1e10 fails the key's fixed range, 9999 µm the deviation rule (0.5·m = 500 µm).
         assert!(
-            p.message.contains("0.5·m") || p.message.contains("at most"),
+            p.message.contains("0.5·m") || p.message.contains("[0, 10000]"),
             "{e}"
         );
     }
@@ -274,4 +275,24 @@ fn a_dynamics_run_has_a_bounded_number_of_time_steps() {
     assert!(p.message.contains("2.880e12"), "{}", p.message);
     assert!(p.message.contains(" h of one core"), "{}", p.message);
     assert!(dynamics_problems("speed_rpm = [1000.0, 2000.0]\n").is_empty());
+}
+
+#[test]
+fn extreme_numbers_are_quoted_short_and_finite() {
+    use gearmesh::problems::shown;
+    // Formerly 1e308 was quoted with 309 digits and f64::MAX as "inf".
+    assert_eq!(shown(1e308), "1e308");
+    assert_eq!(shown(f64::MAX), "1.797693135e308");
+    assert_eq!(shown(1e-300), "1e-300");
+    assert_eq!(shown(40.0), "40");
+    assert_eq!(shown(0.1 + 0.2), "0.3");
+    assert_eq!(shown(-2.5e20), "-2.5e20");
+    let e = refused(&format!(
+        "{BASE}[load]\ntorque_nm = 1.7976931348623157e308\n"
+    ));
+    assert!(
+        e.to_string()
+            .contains("load.torque_nm = 1.797693135e308: must be"),
+        "{e}"
+    );
 }

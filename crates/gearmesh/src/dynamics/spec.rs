@@ -130,7 +130,7 @@ impl Check<'_> {
         if !ok {
             self.0.push(InputProblem {
                 key: format!("dynamics.{key}"),
-                value: format!("{v}"),
+                value: crate::problems::shown(v),
                 message: format!("must be a finite number in {range} {unit}"),
                 location: None,
             });
@@ -437,7 +437,7 @@ pub fn physical_problems(
     if let Some(b) = &cfg.model.bearings {
         let k_min = force / (MAX_BEARING_DEFLECTION_MODULE * m);
         if b.stiffness < k_min {
-            push(&mut out, "bearing_stiffness_n_per_m", format!("{}", b.stiffness), format!(
+            push(&mut out, "bearing_stiffness_n_per_m", crate::problems::shown(b.stiffness), format!(
                 "lets each bearing deflect by F/k_b = {:.4e} µm under the mesh force F = {force:.1} N, more than {MAX_BEARING_DEFLECTION_MODULE}·m = {:.1} µm: the gears would leave the mesh; give at least {k_min:.3e} N/m (rolling bearings: 1e8–1e9 N/m)",
                 force / b.stiffness * 1e6,
                 MAX_BEARING_DEFLECTION_MODULE * m * 1e6
@@ -465,13 +465,13 @@ pub fn physical_problems(
             disk_mass(STEEL_DENSITY, outer, inner, w),
         );
         if let Some(j) = inertia.filter(|j| *j < MIN_BODY_FRACTION * j_disk) {
-            push(&mut out, &format!("{name}_inertia_kg_m2"), format!("{j}"), format!(
+            push(&mut out, &format!("{name}_inertia_kg_m2"), crate::problems::shown(j), format!(
                 "is below {MIN_BODY_FRACTION} × the solid steel disk of this gear (J = {j_disk:.4e} kg·m²): no gear body is that light (a polymer disk is about 1/8); check the value and its unit (kg·m²)"
             ));
         }
         if cfg.model.bearings.is_some() {
             if let Some(v) = mass.filter(|v| *v < MIN_BODY_FRACTION * m_disk) {
-                push(&mut out, &format!("{name}_mass_kg"), format!("{v}"), format!(
+                push(&mut out, &format!("{name}_mass_kg"), crate::problems::shown(v), format!(
                     "is below {MIN_BODY_FRACTION} × the solid steel disk of this gear ({m_disk:.4e} kg): no gear body is that light; check the value and its unit (kg)"
                 ));
             }

@@ -329,7 +329,7 @@ pub(super) fn validate_faults(
                         key("depth_mm"),
                         cr.depth_mm,
                         format!(
-                            "would cut the tooth off at angle_deg = {a}: past the centre line (depth_mm > {:.4}) the crack-tip line must stay inside the thinnest section of the tooth, depth · sin(angle) < half the root thickness {:.4} mm + half the thinnest section {:.4} mm, so depth_mm < {max_mm:.4}",
+                            "would cut the tooth off at angle_deg = {a}: past the centre line (depth_mm > {:.4}) the crack-tip line must stay inside the thinnest section of the tooth with a ligament of at least 1 % of it, depth · sin(angle) < half the root thickness {:.4} mm + 0.99 × half the thinnest section {:.4} mm, so depth_mm < {max_mm:.4} (a deeper crack has as good as broken the tooth off: use broken_tooth)",
                             centre_line_crack_depth(g, a.to_radians()) * 1e3,
                             0.5 * g.root_thickness * 1e3,
                             min_section_half_thickness(g) * 1e3

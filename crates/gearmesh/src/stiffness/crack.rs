@@ -79,12 +79,23 @@ pub fn min_section_half_thickness(gear: &Gear) -> f64 {
     m
 }
 
+/// Smallest ligament the cracked-beam model is used for, as a fraction of the thinnest
+/// section's half thickness h_min: 1 %. The section factors grow as (h_q + h_x)⁻³, so as the
+/// ligament h_q + h_min vanishes the compliance integrals are dominated by round-off (seen on
+/// the Table 1 pinion at 45°: K_mesh non-monotonic from 99.95 % of the geometric limit and not
+/// finite from 99.99 %, accepted and then a crash); a tooth hanging on 1 % of its thinnest
+/// section has as good as broken off (`broken_tooth` models that).
+pub const MIN_LIGAMENT_FRACTION: f64 = 0.01;
+
 /// Deepest crack (m) the limit-line model describes at the angle ν (exclusive): the crack-tip
-/// line must stay inside every section up to the tip circle, h_q = h_c − q sin ν > −h_min, so
-/// q < (h_c + h_min) / sin ν ([`min_section_half_thickness`]). Up to h_c / sin ν the tip is on
-/// the loaded side of the centre line ([`centre_line_crack_depth`]); beyond, it has passed it.
+/// line must stay inside every section up to the tip circle with a ligament of at least
+/// [`MIN_LIGAMENT_FRACTION`] of the thinnest, h_q = h_c − q sin ν > −(1 − 0.01) h_min, so
+/// q < (h_c + 0.99 h_min) / sin ν ([`min_section_half_thickness`]). Up to h_c / sin ν the tip is
+/// on the loaded side of the centre line ([`centre_line_crack_depth`]); beyond, it has passed it.
 pub fn max_crack_depth(gear: &Gear, angle: f64) -> f64 {
-    (crack_start_half_thickness(gear) + min_section_half_thickness(gear)) / angle.sin()
+    (crack_start_half_thickness(gear)
+        + (1.0 - MIN_LIGAMENT_FRACTION) * min_section_half_thickness(gear))
+        / angle.sin()
 }
 
 /// Factors on the healthy integrands of a section of half thickness h_x with the crack tip at
