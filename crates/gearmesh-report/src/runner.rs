@@ -299,99 +299,129 @@ pub fn check_finite(p: &SweepPoint) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Solves every position of `variant`, handing each to `sink`, and keeps the bounded copies.
-/// The first error of `sink` (an export failing) or of [`check_finite`] stops the run.
-pub fn solve(
-    variant: &Variant,
-    progress: &mut dyn Progress,
-    mut sink: impl FnMut(&SweepPoint) -> anyhow::Result<()>,
-) -> anyhow::Result<VariantResult> {
-    let a = &variant.analysis;
-    let sweep = a.sweep();
-    let n = sweep.len();
-    let ppc = sweep.positions_per_cycle;
-    let mut trace = Samples::with_stride(n.div_ceil(MAX_TRACE_POINTS));
-    let mut cycle = Samples::with_stride(ppc.div_ceil(MAX_CYCLE_SAMPLES));
-    let cycle_angle = a.pair().mesh_cycle_angle();
-    let (zp, zg) = (a.pair().pinion.teeth, a.pair().gear.teeth);
-    let mut span =
-        (sweep.cycles > 1 && n <= gearmesh::mesh_cycle::MAX_SPAN_SPECTRUM_SAMPLES).then(|| {
-            SpanSeries {
-                k_mesh: Vec::with_capacity(n),
-                nste_um: Vec::with_capacity(n),
-                lste_um: Vec::with_capacity(n),
-                pinion_revolutions: sweep.cycles as f64 / f64::from(zp),
-                gear_revolutions: sweep.cycles as f64 / f64::from(zg),
-            }
-        });
-    let sliced = a.settings().slices > 1 || !a.pair().helix.is_spur();
-    let mut pattern = sliced.then(|| ContactPattern::new(a));
-    // Contact-line length of one slice w / cos β_b (mm).
-    let slice_length_mm = a.pair().face_width * 1e3
-        / f64::from(a.settings().slices)
-        / a.pair().helix.base_helix_angle.cos();
-    const BATCH: usize = 4096;
-    // The engine's one driver solves the positions (in parallel chunks, bit-identical to serial)
-    // and hands them over in order.
-    let failure: std::cell::RefCell<Option<anyhow::Error>> = std::cell::RefCell::new(None);
-    let mut driver = a.driver().parallel(true);
-    let mut take = |p: &SweepPoint| {
-        if failure.borrow().is_some() {
-            return;
+/// Why a run through [`solve`] stopped: a position did not solve (reported with the fitted
+/// ranges' note, [`solve_failure`]) or a sink failed.
+enum Stop {
+    Position(gearmesh::PositionError),
+    Sink(anyhow::Error),
+}
+
+impl From<gearmesh::PositionError> for Stop {
+    fn from(e: gearmesh::PositionError) -> Self {
+        Self::Position(e)
+    }
+}
+
+/// The bounded copies of a variant kept for the figures and the exports, filled position by
+/// position in front of the caller's sink.
+struct Keep<F> {
+    n: usize,
+    ppc: usize,
+    trace: Samples,
+    cycle: Samples,
+    span: Option<SpanSeries>,
+    pattern: Option<ContactPattern>,
+    /// Contact-line length of one slice w / cos β_b (mm).
+    slice_length_mm: f64,
+    sink: F,
+}
+
+impl<F> Keep<F> {
+    fn new(a: &gearmesh::Analysis, sink: F) -> Self {
+        let sweep = a.sweep();
+        let n = sweep.len();
+        let ppc = sweep.positions_per_cycle;
+        let (zp, zg) = (a.pair().pinion.teeth, a.pair().gear.teeth);
+        let span =
+            (sweep.cycles > 1 && n <= gearmesh::mesh_cycle::MAX_SPAN_SPECTRUM_SAMPLES).then(|| {
+                SpanSeries {
+                    k_mesh: Vec::with_capacity(n),
+                    nste_um: Vec::with_capacity(n),
+                    lste_um: Vec::with_capacity(n),
+                    pinion_revolutions: sweep.cycles as f64 / f64::from(zp),
+                    gear_revolutions: sweep.cycles as f64 / f64::from(zg),
+                }
+            });
+        let sliced = a.settings().slices > 1 || !a.pair().helix.is_spur();
+        Self {
+            n,
+            ppc,
+            trace: Samples::with_stride(n.div_ceil(MAX_TRACE_POINTS)),
+            cycle: Samples::with_stride(ppc.div_ceil(MAX_CYCLE_SAMPLES)),
+            span,
+            pattern: sliced.then(|| ContactPattern::new(a)),
+            slice_length_mm: a.pair().face_width * 1e3
+                / f64::from(a.settings().slices)
+                / a.pair().helix.base_helix_angle.cos(),
+            sink,
         }
-        if let Err(e) = check_finite(p) {
-            *failure.borrow_mut() = Some(e);
-            return;
-        }
+    }
+}
+
+impl<F: FnMut(&SweepPoint) -> anyhow::Result<()>> gearmesh::Sink for Keep<F> {
+    type Error = Stop;
+
+    fn position(&mut self, p: &SweepPoint) -> Result<gearmesh::Flow, Stop> {
+        check_finite(p).map_err(Stop::Sink)?;
         let i = p.index;
-        if i.is_multiple_of(trace.stride) || i + 1 == n {
-            trace.push(p.theta.to_degrees(), p);
+        if i.is_multiple_of(self.trace.stride) || i + 1 == self.n {
+            self.trace.push(p.theta.to_degrees(), p);
         }
-        if i < ppc && i.is_multiple_of(cycle.stride) {
-            cycle.push(p.result.theta_loc.to_degrees(), p);
+        if i < self.ppc && i.is_multiple_of(self.cycle.stride) {
+            self.cycle.push(p.result.theta_loc.to_degrees(), p);
         }
-        if let (Some(pt), true) = (pattern.as_mut(), i < ppc) {
-            pt.push(p, slice_length_mm);
+        if let (Some(pt), true) = (self.pattern.as_mut(), i < self.ppc) {
+            pt.push(p, self.slice_length_mm);
         }
-        if let Some(s) = span.as_mut() {
+        if let Some(s) = self.span.as_mut() {
             s.k_mesh.push(p.result.k_mesh);
             s.nste_um.push(p.result.nste * 1e6);
             s.lste_um.push(p.result.lste * 1e6);
         }
-        if let Err(e) = sink(p) {
-            *failure.borrow_mut() = Some(e);
-        }
-    };
-    while !driver.is_finished() {
-        let done = driver
-            .advance(BATCH, &mut take)
-            .map_err(|e| solve_failure(&e, driver.prepared().warnings()))?;
-        if failure.borrow().is_some() {
-            break;
-        }
-        progress.advance(done as u64);
+        (self.sink)(p).map_err(Stop::Sink)?;
+        Ok(gearmesh::Flow::Continue)
     }
-    if let Some(e) = failure.into_inner() {
-        return Err(e);
+}
+
+/// Solves every position of `variant`, handing each to `sink`, and keeps the bounded copies.
+/// The first error of `sink` (an export failing) or of [`check_finite`] stops the driver.
+pub fn solve(
+    variant: &Variant,
+    progress: &mut dyn Progress,
+    sink: impl FnMut(&SweepPoint) -> anyhow::Result<()>,
+) -> anyhow::Result<VariantResult> {
+    const BATCH: usize = 4096;
+    let a = &variant.analysis;
+    let mut keep = Keep::new(a, sink);
+    // The engine's one driver solves the positions (in parallel chunks, bit-identical to serial)
+    // and hands them over in order.
+    let mut driver = a.driver().parallel(true);
+    while !driver.is_finished() {
+        match driver.advance(BATCH, &mut keep) {
+            Ok(done) => progress.advance(done as u64),
+            Err(Stop::Sink(e)) => return Err(e),
+            Err(Stop::Position(e)) => return Err(solve_failure(&e, driver.prepared().warnings())),
+        }
     }
     // Every warning: fitted ranges, input notes and run-level findings (a pair never loaded).
     let report = driver.finish();
+    let sweep = a.sweep();
     Ok(VariantResult {
         number: variant.number,
         value: variant.value_text(),
         summary: report.summary,
         warnings: report.warnings,
-        trace,
-        cycle,
-        positions_per_cycle: ppc,
+        trace: keep.trace,
+        cycle: keep.cycle,
+        positions_per_cycle: keep.ppc,
         cycles: sweep.cycles,
-        teeth: (zp, zg),
-        cycle_angle,
+        teeth: (a.pair().pinion.teeth, a.pair().gear.teeth),
+        cycle_angle: a.pair().mesh_cycle_angle(),
         contact_ratio: a.pair().contact_ratio,
-        span,
+        span: keep.span,
         torque_nm: a.torque(),
         mesh_force_n: a.force(),
-        pattern,
+        pattern: keep.pattern,
     })
 }
 

@@ -61,7 +61,7 @@ pub mod validation;
 // crate root. The modules stay public for the specialised pieces (the fits, the integrators).
 pub use analysis::Analysis;
 pub use deviations::{Deviations, PreparedDeviations};
-pub use driver::{RunReport, Sink, SweepDriver};
+pub use driver::{Flow, RunReport, Sink, SweepDriver};
 pub use dynamics::{DynamicsConfig, DynamicsSpec};
 pub use faults::{Faults, GearFaults, RootCrack};
 pub use geometry::{Gear, GearPair, Side};
