@@ -5,7 +5,7 @@
 //! cargo run --release -p gearmesh-cli --example validation_report
 //! ```
 //!
-//! Every example runs through `gearmesh_cli::cli::run` (exactly `gearmesh run FILE`, figures
+//! Every example runs through `gearmesh_report::run::run` (exactly `gearmesh run FILE`, figures
 //! included); the quantities the paper discusses and the re-runs with the other readings of the
 //! open points (docs/model.md §11) come from the same files with keys edited (`paper_common`).
 
@@ -16,7 +16,6 @@ use std::path::Path;
 
 use gearmesh::stiffness::coupling::{eq8_displacement_at_2, CouplingRow, ToothLoad};
 use gearmesh::stiffness::fits;
-use gearmesh_cli::cli::{self, Format, RunArgs};
 use paper_common::*;
 
 const FIGS: [&str; 4] = [
@@ -58,17 +57,11 @@ fn main() -> anyhow::Result<()> {
     for file in example_files() {
         let stem = file.file_stem().unwrap().to_string_lossy().into_owned();
         eprintln!("running {stem}");
-        let args = RunArgs {
-            config: Some(file.clone()),
-            out: tmp.join(&stem),
-            export: Vec::new(),
-            format: Format::Csv,
-            no_plots: false,
-            no_components: false,
-            quiet: true,
-            max_positions: gearmesh_cli::cli::DEFAULT_MAX_POSITIONS,
-        };
-        let outcome = cli::run(&args, &mut std::io::sink()).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let loaded =
+            gearmesh_report::config::load(Some(&file)).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let opts = gearmesh_report::run::RunOptions::new(tmp.join(&stem));
+        let outcome = gearmesh_report::run::run(&loaded, &opts, &mut ())
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
         for fig in used_figures(&stem) {
             std::fs::copy(
                 tmp.join(&stem).join(format!("{fig}.png")),
@@ -595,7 +588,7 @@ fn fe_section(w: &mut String, fig_dir: &Path, root: &Path) -> anyhow::Result<()>
                 k_at(&a, &prepared, &dev, t1).map(|k| (t1, k))
             })
             .collect::<anyhow::Result<Vec<_>>>()?;
-        curves.push(gearmesh_cli::plots::Curve {
+        curves.push(gearmesh_report::plots::Curve {
             label: (*label).to_string(),
             colour: colours[i],
             dashed: i == 1,
@@ -603,13 +596,13 @@ fn fe_section(w: &mut String, fig_dir: &Path, root: &Path) -> anyhow::Result<()>
         });
     }
     let markers = [
-        gearmesh_cli::plots::Markers {
+        gearmesh_report::plots::Markers {
             label: "FE, real contact".into(),
             colour: plotters::style::RGBColor(0, 0, 0),
             filled: true,
             points: fe.iter().map(|r| (r.0, r.1)).collect(),
         },
-        gearmesh_cli::plots::Markers {
+        gearmesh_report::plots::Markers {
             label: "FE, contact on the path only".into(),
             colour: plotters::style::RGBColor(110, 110, 110),
             filled: false,
@@ -619,7 +612,7 @@ fn fe_section(w: &mut String, fig_dir: &Path, root: &Path) -> anyhow::Result<()>
     let name = "fe_table1_r6_T40_mesh_stiffness";
     let tmp = std::env::temp_dir().join(format!("gearmesh-fe-{}", std::process::id()));
     std::fs::create_dir_all(&tmp)?;
-    gearmesh_cli::plots::render_comparison(
+    gearmesh_report::plots::render_comparison(
         &tmp,
         name,
         "Table 1 pair against plane-strain finite elements (r_int = 6 mm, 40 N·m)",
@@ -680,5 +673,5 @@ fn fe_section(w: &mut String, fig_dir: &Path, root: &Path) -> anyhow::Result<()>
 }
 
 mod runner_alias {
-    pub type VR = gearmesh_cli::runner::VariantResult;
+    pub type VR = gearmesh_report::runner::VariantResult;
 }

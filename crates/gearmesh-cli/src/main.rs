@@ -6,22 +6,23 @@
 use std::process::ExitCode;
 
 use clap::{CommandFactory, Parser};
-use gearmesh_cli::cli::{print, Cli, Command};
+use gearmesh_cli::cli::{Cli, Command};
+use gearmesh_cli::term::print;
 use gearmesh_cli::Failure;
 
 fn dispatch(cli: &Cli) -> Result<(), Failure> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     match &cli.command {
-        Command::Run(args) => gearmesh_cli::cli::run(args, &mut out).map(|_| ()),
+        Command::Run(args) => gearmesh_cli::run::run(args, &mut out).map(|_| ()),
         Command::Check(args) => gearmesh_cli::check::run(args, &mut out),
         Command::Example => Ok(print(&mut out, &gearmesh_cli::example::example_toml())?),
         Command::Reference => Ok(print(
             &mut out,
             &format!(
                 "## Input keys\n\n{}\n## Output columns\n\n{}",
-                gearmesh_cli::reference::keys_markdown(),
-                gearmesh_cli::reference::columns_markdown()
+                gearmesh_report::reference::keys_markdown(),
+                gearmesh_report::reference::columns_markdown()
             ),
         )?),
         Command::Completions { shell } => {
@@ -35,7 +36,7 @@ fn dispatch(cli: &Cli) -> Result<(), Failure> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     // Ctrl-C / SIGTERM / SIGHUP remove the unfinished staging folder and the lock file.
-    if let Err(e) = gearmesh_cli::output_dir::install_signal_cleanup() {
+    if let Err(e) = gearmesh_report::output_dir::install_signal_cleanup() {
         eprintln!("warning: no clean-up on interrupt: {e}");
     }
     // A panic is a bug: report it in one line with exit code 1, never as a stack trace.

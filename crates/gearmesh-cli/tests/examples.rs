@@ -52,7 +52,7 @@ fn load(name: &str) -> String {
 }
 
 fn k_mean(text: &str) -> f64 {
-    let l = gearmesh_cli::config::load_text(text).unwrap();
+    let l = gearmesh_report::config::load_text(text).unwrap();
     l.variants[0]
         .analysis
         .run()
@@ -64,7 +64,7 @@ fn k_mean(text: &str) -> f64 {
 /// The high-contact-ratio pair has ε > 2 and at least two loaded pairs at every position.
 #[test]
 fn high_contact_ratio_always_shares_load() {
-    let l = gearmesh_cli::config::load_text(&load("high_contact_ratio.toml")).unwrap();
+    let l = gearmesh_report::config::load_text(&load("high_contact_ratio.toml")).unwrap();
     let a = &l.variants[0].analysis;
     assert!(a.pair().contact_ratio > 2.0);
     let run = a.run().unwrap();
@@ -105,7 +105,7 @@ fn thin_rim_warns_about_the_fit_range() {
 /// The torque study: LSTE grows with the load and K_mesh (nonlinear contact, tip relief) too.
 #[test]
 fn torque_study_is_monotone() {
-    let l = gearmesh_cli::config::load_text(&load("torque_study.toml")).unwrap();
+    let l = gearmesh_report::config::load_text(&load("torque_study.toml")).unwrap();
     assert_eq!(l.variants.len(), 4);
     let s: Vec<_> = l
         .variants

@@ -10,7 +10,7 @@ fn check_png(path: &std::path::Path, shaded: bool) {
         .to_rgb8();
     assert_eq!(
         img.dimensions(),
-        gearmesh_cli::plots::SIZE,
+        gearmesh_report::plots::SIZE,
         "{}",
         path.display()
     );
@@ -56,7 +56,7 @@ fn render(cfg: &str) {
         dir.path(),
     );
     assert!(out.status.success(), "{}", text(&out.stderr));
-    for name in gearmesh_cli::plots::FIGURES {
+    for name in gearmesh_report::plots::FIGURES {
         check_png(
             &dir.path().join("out").join(format!("{name}.png")),
             !name.contains("spectrum"),

@@ -34,7 +34,7 @@ fn parquet_as_rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
                     if c.is_null(r) {
                         String::new()
                     } else if let Some(f) = c.as_any().downcast_ref::<Float64Array>() {
-                        gearmesh_cli::table::format_float(f.value(r))
+                        gearmesh_report::table::format_float(f.value(r))
                     } else if let Some(i) = c.as_any().downcast_ref::<Int64Array>() {
                         i.value(r).to_string()
                     } else {

@@ -22,8 +22,8 @@ fn readme_references_are_generated() {
     let mut readme = std::fs::read_to_string(&path).unwrap();
     let update = std::env::var_os("GEARMESH_UPDATE_GOLDEN").is_some();
     for (name, generated) in [
-        ("keys", gearmesh_cli::reference::keys_markdown()),
-        ("columns", gearmesh_cli::reference::columns_markdown()),
+        ("keys", gearmesh_report::reference::keys_markdown()),
+        ("columns", gearmesh_report::reference::columns_markdown()),
     ] {
         let (b, e) = section(&readme, name);
         if update {

@@ -7,7 +7,9 @@ use std::io::Write;
 
 use anyhow::Context;
 use gearmesh::dynamics::iso::IsoDynamic;
-use gearmesh::dynamics::{self, DynamicsConfig, DynamicsSpec, Excitation, Modal, SpeedResult};
+use gearmesh::dynamics::{
+    self, DynamicsConfig, DynamicsError, DynamicsSpec, Excitation, Modal, SpeedResult,
+};
 
 use crate::config::Variant;
 use crate::export::num;
@@ -36,18 +38,59 @@ impl DynamicsRun {
     }
 }
 
-/// Runs the dynamic model of `variant` and writes its files into `staging`.
-pub fn run(
-    variant: &Variant,
+/// The excitation of the dynamics, collected from the run's own positions as they stream past
+/// (the run is solved once: its θ, K_mesh, NSTE and LSTE are the dynamics' input).
+#[derive(Debug, Clone, Default)]
+pub struct ExcitationSamples {
+    theta: Vec<f64>,
+    k_mesh: Vec<f64>,
+    nste: Vec<f64>,
+    lste: Vec<f64>,
+}
+
+impl ExcitationSamples {
+    /// Room for every position of `a`'s sweep.
+    pub fn new(a: &gearmesh::Analysis) -> Self {
+        let n = a.sweep().len();
+        Self {
+            theta: Vec::with_capacity(n),
+            k_mesh: Vec::with_capacity(n),
+            nste: Vec::with_capacity(n),
+            lste: Vec::with_capacity(n),
+        }
+    }
+
+    /// One position of the run.
+    pub fn push(&mut self, p: &gearmesh::SweepPoint) {
+        self.theta.push(p.theta);
+        self.k_mesh.push(p.result.k_mesh);
+        self.nste.push(p.result.nste);
+        self.lste.push(p.result.lste);
+    }
+
+    /// The engine's excitation of `a`'s pair at its mesh force.
+    pub fn excitation(self, a: &gearmesh::Analysis) -> Result<Excitation, DynamicsError> {
+        Excitation::from_series(
+            a.pair(),
+            a.force(),
+            &self.theta,
+            self.k_mesh,
+            self.nste,
+            self.lste,
+        )
+    }
+}
+
+/// Solves the dynamic model of `a` driven by `excitation` (the run's own positions): the
+/// modal analysis, ISO 6336-1 method B and every speed; speeds below the excitation's resolution
+/// are invalid input (all of them at once).
+pub fn solve(
+    a: &gearmesh::Analysis,
     spec: &DynamicsSpec,
-    staging: &Staging,
+    excitation: ExcitationSamples,
 ) -> Result<DynamicsRun, Failure> {
-    let a = &variant.analysis;
     let config = spec.resolve(a.pair(), a.deviations(), a.sweep())?;
-    let run = a
-        .run()
-        .map_err(|e| anyhow::anyhow!("dynamics: solving the excitation: {e}"))?;
-    let ex = Excitation::from_run(a.pair(), a.force(), &run).map_err(anyhow::Error::from)?;
+    let ex = excitation.excitation(a).map_err(anyhow::Error::from)?;
     let slow = dynamics::check_speeds(
         &ex,
         &config.model,
@@ -80,13 +123,24 @@ pub fn run(
             )
         })
         .collect();
-    let out = DynamicsRun {
+    Ok(DynamicsRun {
         config,
         modal,
         iso,
         results,
         warnings,
-    };
+    })
+}
+
+/// Runs the dynamic model of `variant` on the excitation of its run and writes its files into
+/// `staging`.
+pub fn run(
+    variant: &Variant,
+    spec: &DynamicsSpec,
+    excitation: ExcitationSamples,
+    staging: &Staging,
+) -> Result<DynamicsRun, Failure> {
+    let out = solve(&variant.analysis, spec, excitation)?;
     write_history(staging.create("dynamics.csv")?, out.history_result())
         .context("writing dynamics.csv")?;
     if out.config.is_sweep {

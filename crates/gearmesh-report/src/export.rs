@@ -199,6 +199,16 @@ pub fn write_summary_json<W: Write>(
     input: &gearmesh::InputSpec,
     warnings: &[gearmesh::Warning],
 ) -> serde_json::Result<()> {
+    serde_json::to_writer_pretty(w, &summary_json(analysis, summary, input, warnings)?)
+}
+
+/// The content of `summary.json` (the one builder, for the CLI and Python alike).
+pub fn summary_json(
+    analysis: &Analysis,
+    summary: &Summary,
+    input: &gearmesh::InputSpec,
+    warnings: &[gearmesh::Warning],
+) -> serde_json::Result<serde_json::Value> {
     let mut v = serde_json::to_value(summary)?;
     let obj = v.as_object_mut().expect("summary is an object");
     obj.insert("torque_nm".into(), serde_json::json!(analysis.torque()));
@@ -218,7 +228,35 @@ pub fn write_summary_json<W: Write>(
         "gearmesh_version".into(),
         serde_json::json!(env!("CARGO_PKG_VERSION")),
     );
-    serde_json::to_writer_pretty(w, &v)
+    Ok(v)
+}
+
+/// The `summary.json` of a `[study]`: the study's key and values and each variant's summary
+/// ([`summary_json`]) with its number and value.
+pub fn study_summary_json(
+    loaded: &crate::config::Loaded,
+    results: &[crate::runner::VariantResult],
+) -> serde_json::Value {
+    let key = loaded.study.as_ref().map_or("", |s| s.key.as_str());
+    let summaries: Vec<serde_json::Value> = loaded
+        .variants
+        .iter()
+        .zip(results)
+        .map(|(v, r)| {
+            let mut val =
+                summary_json(&v.analysis, &r.summary, &v.spec, &r.warnings).unwrap_or_default();
+            if let Some(o) = val.as_object_mut() {
+                o.insert("variant".into(), v.number.into());
+                o.insert("value".into(), v.value_text().into());
+            }
+            val
+        })
+        .collect();
+    serde_json::json!({
+        "study": { "key": key, "values": loaded.variants.iter().map(crate::config::Variant::value_text).collect::<Vec<_>>() },
+        "variants": summaries,
+        "gearmesh_version": env!("CARGO_PKG_VERSION"),
+    })
 }
 
 /// Pair columns a result table needs: the pairs in the zone at θ_loc = 0, the most over the
@@ -313,6 +351,15 @@ pub struct ToleranceTable {
     pub parameters: Vec<String>,
 }
 
+impl ToleranceTable {
+    /// The table of `study`'s samples.
+    pub fn new(study: &gearmesh::ToleranceStudy) -> Self {
+        Self {
+            parameters: study.vary().iter().map(|(k, _, _)| k.clone()).collect(),
+        }
+    }
+}
+
 impl Columns for ToleranceTable {
     fn columns(&self) -> Vec<Column> {
         let mut c = vec![Column::int("sample")];
@@ -350,32 +397,79 @@ pub const STUDY_SUMMARY_COLUMNS: [&str; 11] = [
     "multi_contact_fraction",
 ];
 
-/// Writes `study_summary.csv`: one row per variant.
-pub fn write_study_summary<W: Write>(
+/// `study_summary.csv`: one row per variant (its number, the study key and value, and the
+/// summary's headline numbers).
+#[derive(Debug, Clone, Copy)]
+pub struct StudySummaryTable<'k> {
+    /// The study key, repeated on every row.
+    pub key: &'k str,
+}
+
+/// One row of [`StudySummaryTable`].
+#[derive(Debug, Clone, Copy)]
+pub struct StudySummaryRow<'a> {
+    /// 1-based variant number.
+    pub variant: usize,
+    /// The study value as TOML text.
+    pub value: &'a str,
+    /// The variant's summary.
+    pub summary: &'a Summary,
+}
+
+impl<'a> From<&'a crate::runner::VariantResult> for StudySummaryRow<'a> {
+    fn from(r: &'a crate::runner::VariantResult) -> Self {
+        Self {
+            variant: r.number,
+            value: &r.value,
+            summary: &r.summary,
+        }
+    }
+}
+
+impl Columns for StudySummaryTable<'_> {
+    fn columns(&self) -> Vec<Column> {
+        let mut c = vec![
+            Column::int(STUDY_SUMMARY_COLUMNS[0]),
+            Column::text(STUDY_SUMMARY_COLUMNS[1]),
+            Column::text(STUDY_SUMMARY_COLUMNS[2]),
+        ];
+        c.extend(STUDY_SUMMARY_COLUMNS[3..].iter().map(|n| Column::float(*n)));
+        c
+    }
+}
+
+impl Rows<StudySummaryRow<'_>> for StudySummaryTable<'_> {
+    fn rows(&self, r: &StudySummaryRow<'_>, chunk: &mut Chunk) {
+        let s = r.summary;
+        chunk
+            .row()
+            .int(r.variant as i64)
+            .text(self.key)
+            .text(r.value)
+            .float(s.k_mesh_mean_n_per_m)
+            .float(s.k_mesh_min_n_per_m)
+            .float(s.k_mesh_max_n_per_m)
+            .float(s.lste_mean_um)
+            .float(s.lste_pp_um)
+            .float(s.nste_pp_um)
+            .float(s.contact_ratio)
+            .float(s.multi_contact_fraction);
+    }
+}
+
+/// Writes `study_summary.csv` through the table writer: one row per variant.
+pub fn write_study_summary<'a, W: Write + Send>(
     w: W,
     key: &str,
-    results: &[crate::runner::VariantResult],
-) -> csv::Result<()> {
-    let mut out = csv::Writer::from_writer(w);
-    out.write_record(STUDY_SUMMARY_COLUMNS)?;
-    for r in results {
-        let s = &r.summary;
-        out.write_record([
-            r.number.to_string(),
-            key.to_string(),
-            r.value.clone(),
-            num(s.k_mesh_mean_n_per_m),
-            num(s.k_mesh_min_n_per_m),
-            num(s.k_mesh_max_n_per_m),
-            num(s.lste_mean_um),
-            num(s.lste_pp_um),
-            num(s.nste_pp_um),
-            num(s.contact_ratio),
-            num(s.multi_contact_fraction),
-        ])?;
-    }
-    out.flush()?;
-    Ok(())
+    rows: impl IntoIterator<Item = StudySummaryRow<'a>>,
+) -> std::io::Result<()> {
+    let rows: Vec<StudySummaryRow<'a>> = rows.into_iter().collect();
+    crate::table::write_all(
+        w,
+        crate::table::TableFormat::Csv,
+        StudySummaryTable { key },
+        &rows,
+    )
 }
 
 /// The per-variant summary as an aligned text table (printed after a study).
@@ -428,45 +522,60 @@ pub fn study_table(key: &str, results: &[crate::runner::VariantResult]) -> Strin
     out
 }
 
-/// Writes `table.csv` (`--export table`): K_mesh, NSTE and LSTE on the uniform grid
+/// `table.csv` (`--export table`): K_mesh, NSTE and LSTE on the uniform grid
 /// θ_j = j·(2π/z_p)/M, j = 0 … M, over one mesh cycle; the last row (θ = 2π/z_p) repeats the
 /// first so that linear interpolation needs no wrap-around. A study prefixes `variant,value`.
-pub fn write_table<W: Write>(
-    w: W,
-    results: &[crate::runner::VariantResult],
-    study: bool,
-) -> csv::Result<()> {
-    let mut out = csv::Writer::from_writer(w);
-    let mut header = Vec::new();
-    if study {
-        header.extend(["variant", "value"]);
+#[derive(Debug, Clone, Copy)]
+pub struct UniformTable {
+    /// Prefix the `variant,value` columns.
+    pub study: bool,
+}
+
+impl Columns for UniformTable {
+    fn columns(&self) -> Vec<Column> {
+        let mut c = Vec::new();
+        if self.study {
+            c.extend([Column::int("variant"), Column::text("value")]);
+        }
+        c.extend(TABLE_COLUMNS.iter().map(|n| Column::float(*n)));
+        c
     }
-    header.extend(TABLE_COLUMNS);
-    out.write_record(&header)?;
-    for r in results {
+}
+
+impl Rows<crate::runner::VariantResult> for UniformTable {
+    fn rows(&self, r: &crate::runner::VariantResult, chunk: &mut Chunk) {
         let (_, k, n, l) = r.uniform_cycle();
         let m = k.len();
         for j in 0..=m {
             let jj = j % m.max(1);
             let theta = j as f64 / m as f64 * r.cycle_angle;
-            let mut row = Vec::new();
-            if study {
-                row.extend([r.number.to_string(), r.value.clone()]);
+            let mut row = chunk.row();
+            if self.study {
+                row.int(r.number as i64).text(&r.value);
             }
-            row.extend([
-                num(theta),
-                num(theta.to_degrees()),
-                num(k[jj]),
-                num(n[jj]),
-                num(l[jj]),
-                num(r.torque_nm),
-                num(r.mesh_force_n),
-            ]);
-            out.write_record(&row)?;
+            row.float(theta)
+                .float(theta.to_degrees())
+                .float(k[jj])
+                .float(n[jj])
+                .float(l[jj])
+                .float(r.torque_nm)
+                .float(r.mesh_force_n);
         }
     }
-    out.flush()?;
-    Ok(())
+}
+
+/// Writes `table.csv` through the table writer ([`UniformTable`]).
+pub fn write_table<W: Write + Send>(
+    w: W,
+    results: &[crate::runner::VariantResult],
+    study: bool,
+) -> std::io::Result<()> {
+    crate::table::write_all(
+        w,
+        crate::table::TableFormat::Csv,
+        UniformTable { study },
+        results,
+    )
 }
 
 /// Columns of `table.csv` (the torque and mesh force repeat on every row: K_mesh is the secant

@@ -9,6 +9,7 @@ use gearmesh::{Analysis, Side, SweepPoint};
 
 use crate::config::Variant;
 use crate::runner::{self, VariantResult, MAX_TRACE_POINTS};
+use crate::table::{Chunk, Column, Columns, Rows};
 
 /// Which positions of the figures' decimated trace have a faulty tooth in the zone; collected
 /// while the faulty run streams past (the same decimation as [`runner::Samples`]).
@@ -149,32 +150,64 @@ pub fn summary(faulty: &VariantResult, cmp: &FaultComparison) -> FaultSummary {
 
 /// `faults.csv`: per trace position the angle, K_mesh and LSTE of the healthy and the faulty
 /// run, and whether a faulty tooth is in the zone.
+#[derive(Debug, Clone, Copy)]
+pub struct FaultsTable;
+
+/// One row of [`FaultsTable`]: trace position `j` of the faulty run and its healthy twin.
+#[derive(Debug, Clone, Copy)]
+pub struct FaultsRow<'a> {
+    faulty: &'a runner::Samples,
+    healthy: &'a runner::Samples,
+    in_mesh: bool,
+    j: usize,
+}
+
+impl Columns for FaultsTable {
+    fn columns(&self) -> Vec<Column> {
+        let mut c: Vec<Column> = [
+            "angle_deg",
+            "k_mesh_healthy_n_per_m",
+            "k_mesh_faulty_n_per_m",
+            "lste_healthy_um",
+            "lste_faulty_um",
+        ]
+        .map(Column::float)
+        .into();
+        c.push(Column::int("faulty_tooth_in_mesh"));
+        c
+    }
+}
+
+impl Rows<FaultsRow<'_>> for FaultsTable {
+    fn rows(&self, r: &FaultsRow<'_>, chunk: &mut Chunk) {
+        let (f, h, j) = (r.faulty, r.healthy, r.j);
+        chunk
+            .row()
+            .float(f.angle_deg[j])
+            .float(h.k_mesh[j])
+            .float(f.k_mesh[j])
+            .float(h.lste_um[j])
+            .float(f.lste_um[j])
+            .int(i64::from(r.in_mesh));
+    }
+}
+
+/// Writes `faults.csv` through the table writer ([`FaultsTable`]).
 pub fn write_csv(
-    w: impl Write,
+    w: impl Write + Send,
     faulty: &VariantResult,
     cmp: &FaultComparison,
 ) -> anyhow::Result<()> {
-    let mut out = csv::Writer::from_writer(w);
-    out.write_record([
-        "angle_deg",
-        "k_mesh_healthy_n_per_m",
-        "k_mesh_faulty_n_per_m",
-        "lste_healthy_um",
-        "lste_faulty_um",
-        "faulty_tooth_in_mesh",
-    ])?;
     let (f, h) = (&faulty.trace, &cmp.healthy.trace);
-    for j in 0..f.len().min(h.len()) {
-        out.write_record([
-            crate::export::num(f.angle_deg[j]),
-            crate::export::num(h.k_mesh[j]),
-            crate::export::num(f.k_mesh[j]),
-            crate::export::num(h.lste_um[j]),
-            crate::export::num(f.lste_um[j]),
-            u8::from(cmp.in_mesh.get(j).copied().unwrap_or(false)).to_string(),
-        ])?;
-    }
-    out.flush()?;
+    let rows: Vec<FaultsRow<'_>> = (0..f.len().min(h.len()))
+        .map(|j| FaultsRow {
+            faulty: f,
+            healthy: h,
+            in_mesh: cmp.in_mesh.get(j).copied().unwrap_or(false),
+            j,
+        })
+        .collect();
+    crate::table::write_all(w, crate::table::TableFormat::Csv, FaultsTable, &rows)?;
     Ok(())
 }
 

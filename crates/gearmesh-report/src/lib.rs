@@ -3,6 +3,7 @@
 //! tables and exporters, the Fourier series, faults and dynamics output, the figures and the
 //! generated reference text.
 
+pub mod check;
 pub mod config;
 pub mod dynamics_out;
 pub mod dynamics_plots;
@@ -13,8 +14,10 @@ pub mod outline;
 pub mod output_dir;
 pub mod plots;
 pub mod reference;
+pub mod run;
 pub mod runner;
 pub mod table;
+pub mod tolerance;
 
 /// An error with its exit code: bad input or a refused output folder (2), or anything else (1).
 #[derive(Debug)]

@@ -16,10 +16,12 @@ use crate::runner::VariantResult;
 mod comparison;
 mod faults;
 mod pattern;
+mod settings;
 mod span;
 pub use comparison::{render_comparison, Curve, Markers};
 pub use faults::{render_faults, FAULTS_FIGURE};
 pub use pattern::{render_pattern, PATTERN_FIGURE};
+pub use settings::settings_line;
 pub use span::{render_span, SPAN_FIGURE};
 
 /// DejaVu Sans (Bitstream Vera licence, `assets/fonts/DejaVu-LICENSE.txt`).

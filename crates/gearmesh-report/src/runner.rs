@@ -263,10 +263,16 @@ pub fn periodic_interp(xs: &[f64], ys: &[f64], period: f64, x: f64) -> f64 {
     y0 + (y1 - y0) * (x - x0) / (x1 - x0)
 }
 
-/// Progress reporting (implemented by the indicatif bar in the binary; a no-op in tests).
+/// Progress reporting (implemented by the indicatif bar in the binary; a no-op in tests and in
+/// Python). A run has stages (the sweeps' positions, then the tolerance samples), each begun by
+/// [`Progress::start`] and ended by [`Progress::finish`].
 pub trait Progress {
-    /// `n` more positions are done.
+    /// A stage of `total` units (`"positions"`, `"samples"`) begins.
+    fn start(&mut self, _total: u64, _unit: &'static str) {}
+    /// `n` more units are done.
     fn advance(&mut self, n: u64);
+    /// The stage is over.
+    fn finish(&mut self) {}
 }
 
 impl Progress for () {

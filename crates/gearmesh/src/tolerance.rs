@@ -12,10 +12,14 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use std::borrow::Cow;
+
+use crate::analysis::Analysis;
 use crate::deviations::{Deviations, PreparedDeviations};
+use crate::driver::{Flow, Sink, SweepDriver};
 use crate::geometry::{GearPair, Side};
-use crate::mesh_cycle::{solve_position, PositionError, Span, Sweep};
-use crate::model::PreparedPair;
+use crate::mesh_cycle::{PositionError, Span, Sweep, SweepPoint};
+use crate::model::{PreparedPair, Warning};
 use crate::problems::InputProblem;
 
 /// A distribution of one varied parameter, in the parameter's own unit.
@@ -551,6 +555,9 @@ pub struct SampleResult {
     pub k_mesh_mean_n_per_m: f64,
     /// K_mesh ripple max − min (N/m).
     pub k_mesh_ripple_n_per_m: f64,
+    /// What this sample's sweep found beyond the nominal pair's warnings (a pair never loaded,
+    /// say), from the driver's report.
+    pub warnings: Vec<Warning>,
 }
 
 /// Percentiles and moments of one metric over the samples.
@@ -621,64 +628,49 @@ pub struct ToleranceResult {
     pub k_mesh_ripple_n_per_m: Distribution1,
 }
 
-/// Solves one sample over one mesh cycle of `sweep`, or over its whole span when it spans
-/// revolutions (constant memory).
-pub fn run_sample(
-    prepared: &PreparedPair,
-    study: &ToleranceStudy,
-    base: &Deviations,
-    force: f64,
-    sweep: &Sweep,
-    k: usize,
-) -> Result<SampleResult, PositionError> {
-    let (dev, values) = study.sample(base, k);
-    let dev = PreparedDeviations::new(prepared.pair(), &dev);
-    // One mesh cycle when all teeth are alike (later cycles repeat it); the whole span when the
-    // sweep spans revolutions (the teeth differ from cycle to cycle).
-    let one = match sweep.span {
-        Span::MeshCycle => Sweep::cycles(sweep.positions_per_cycle, 1),
-        _ => *sweep,
-    };
-    let (mut kmin, mut kmax, mut ksum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
-    let (mut lmin, mut lmax) = (f64::INFINITY, f64::NEG_INFINITY);
-    for i in 0..one.len() {
-        let r = solve_position(prepared, &dev, force, &one, i)?.result;
-        kmin = kmin.min(r.k_mesh);
-        kmax = kmax.max(r.k_mesh);
-        ksum += r.k_mesh;
-        lmin = lmin.min(r.lste);
-        lmax = lmax.max(r.lste);
-    }
-    Ok(SampleResult {
-        index: k,
-        values,
-        lste_pp_um: (lmax - lmin) * 1e6,
-        k_mesh_mean_n_per_m: ksum / one.len() as f64,
-        k_mesh_ripple_n_per_m: kmax - kmin,
-    })
-}
+/// Samples solved per batch of the parallel path: progress is reported after each batch (the
+/// samples are independent, so the batches change nothing in the results).
+const SAMPLES_PER_BATCH: usize = 64;
 
 /// Runs the study; `parallel` uses every rayon thread (results identical to the serial run).
 pub fn run_study(
+    analysis: &Analysis,
     prepared: &PreparedPair,
     study: &ToleranceStudy,
-    base: &Deviations,
-    force: f64,
-    sweep: &Sweep,
     parallel: bool,
+) -> Result<ToleranceResult, PositionError> {
+    run_study_with_progress(analysis, prepared, study, parallel, &mut |_| {})
+}
+
+/// [`run_study`], calling `done(n)` on the calling thread as each batch of n samples finishes.
+pub fn run_study_with_progress(
+    analysis: &Analysis,
+    prepared: &PreparedPair,
+    study: &ToleranceStudy,
+    parallel: bool,
+    done: &mut dyn FnMut(usize),
 ) -> Result<ToleranceResult, PositionError> {
     // Every sample solves the same grid: cache its geometry once (identical results).
     let mut cached = prepared.clone();
-    cached.cache_grid(sweep.positions_per_cycle);
-    let one = |k| run_sample(&cached, study, base, force, sweep, k);
-    let samples: Vec<SampleResult> = if parallel {
-        (0..study.samples)
-            .into_par_iter()
-            .map(one)
-            .collect::<Result<_, _>>()?
-    } else {
-        (0..study.samples).map(one).collect::<Result<_, _>>()?
-    };
+    cached.cache_grid(analysis.sweep().positions_per_cycle);
+    let nominal = analysis.check_warnings(&cached);
+    let one = |k| sample_on(analysis, &cached, &nominal, study, k);
+    let mut samples: Vec<SampleResult> = Vec::with_capacity(study.samples);
+    let mut start = 0;
+    while start < study.samples {
+        let end = (start + SAMPLES_PER_BATCH).min(study.samples);
+        let batch: Vec<SampleResult> = if parallel {
+            (start..end)
+                .into_par_iter()
+                .map(one)
+                .collect::<Result<_, _>>()?
+        } else {
+            (start..end).map(one).collect::<Result<_, _>>()?
+        };
+        samples.extend(batch);
+        done(end - start);
+        start = end;
+    }
     let pick =
         |f: fn(&SampleResult) -> f64| Distribution1::of(&samples.iter().map(f).collect::<Vec<_>>());
     Ok(ToleranceResult {
@@ -686,6 +678,91 @@ pub fn run_study(
         k_mesh_mean_n_per_m: pick(|s| s.k_mesh_mean_n_per_m),
         k_mesh_ripple_n_per_m: pick(|s| s.k_mesh_ripple_n_per_m),
         samples,
+    })
+}
+
+/// The extremes and the sum a sample reports, gathered as the driver hands its positions on.
+struct SampleStats {
+    k_min: f64,
+    k_max: f64,
+    k_sum: f64,
+    l_min: f64,
+    l_max: f64,
+}
+
+impl Sink for SampleStats {
+    type Error = PositionError;
+
+    fn position(&mut self, p: &SweepPoint) -> Result<Flow, PositionError> {
+        let r = &p.result;
+        self.k_min = self.k_min.min(r.k_mesh);
+        self.k_max = self.k_max.max(r.k_mesh);
+        self.k_sum += r.k_mesh;
+        self.l_min = self.l_min.min(r.lste);
+        self.l_max = self.l_max.max(r.lste);
+        Ok(Flow::Continue)
+    }
+}
+
+/// Solves sample `k` of `study` through the driver over one mesh cycle of `analysis`'s sweep,
+/// or over its whole span when it spans revolutions (constant memory).
+pub fn run_sample(
+    analysis: &Analysis,
+    prepared: &PreparedPair,
+    study: &ToleranceStudy,
+    k: usize,
+) -> Result<SampleResult, PositionError> {
+    sample_on(
+        analysis,
+        prepared,
+        &analysis.check_warnings(prepared),
+        study,
+        k,
+    )
+}
+
+fn sample_on(
+    analysis: &Analysis,
+    prepared: &PreparedPair,
+    nominal: &[Warning],
+    study: &ToleranceStudy,
+    k: usize,
+) -> Result<SampleResult, PositionError> {
+    let (dev, values) = study.sample(analysis.deviations(), k);
+    let dev = PreparedDeviations::new(prepared.pair(), &dev);
+    let sweep = analysis.sweep();
+    // One mesh cycle when all teeth are alike (later cycles repeat it); the whole span when the
+    // sweep spans revolutions (the teeth differ from cycle to cycle).
+    let one = match sweep.span {
+        Span::MeshCycle => Sweep::cycles(sweep.positions_per_cycle, 1),
+        _ => *sweep,
+    };
+    let mut stats = SampleStats {
+        k_min: f64::INFINITY,
+        k_max: f64::NEG_INFINITY,
+        k_sum: 0.0,
+        l_min: f64::INFINITY,
+        l_max: f64::NEG_INFINITY,
+    };
+    let report = SweepDriver::over(
+        analysis,
+        Cow::Borrowed(prepared),
+        Cow::Owned(dev),
+        analysis.force(),
+        one,
+    )
+    .run(&mut stats)?;
+    Ok(SampleResult {
+        index: k,
+        values,
+        lste_pp_um: (stats.l_max - stats.l_min) * 1e6,
+        k_mesh_mean_n_per_m: stats.k_sum / one.len() as f64,
+        k_mesh_ripple_n_per_m: stats.k_max - stats.k_min,
+        warnings: report
+            .warnings
+            .into_iter()
+            .filter(|w| !nominal.contains(w))
+            .collect(),
     })
 }
 

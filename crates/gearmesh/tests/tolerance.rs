@@ -36,8 +36,8 @@ fn parallel_study_is_bit_identical_to_serial_and_reproducible() {
     let a = Analysis::from_toml(TEXT).unwrap();
     let study = a.tolerance().unwrap();
     let p = a.prepare();
-    let par = run_study(&p, study, a.deviations(), a.force(), a.sweep(), true).unwrap();
-    let ser = run_study(&p, study, a.deviations(), a.force(), a.sweep(), false).unwrap();
+    let par = run_study(&a, &p, study, true).unwrap();
+    let ser = run_study(&a, &p, study, false).unwrap();
     assert_eq!(par.samples.len(), 64);
     for (x, y) in par.samples.iter().zip(&ser.samples) {
         assert_eq!(x.lste_pp_um.to_bits(), y.lste_pp_um.to_bits());
@@ -48,7 +48,7 @@ fn parallel_study_is_bit_identical_to_serial_and_reproducible() {
         assert_eq!(x.values, y.values);
     }
     // The same seed gives the same study; the sampled values lie in their bands.
-    let again = run_study(&p, study, a.deviations(), a.force(), a.sweep(), true).unwrap();
+    let again = run_study(&a, &p, study, true).unwrap();
     assert_eq!(again, par);
     for s in &par.samples {
         assert!((8.0..=16.0).contains(&s.values[0]) && (0.2..=0.4).contains(&s.values[1]));
@@ -66,8 +66,7 @@ fn a_sample_equals_a_plain_run_with_its_drawn_values() {
     let a = Analysis::from_toml(TEXT).unwrap();
     let study = a.tolerance().cloned().unwrap();
     let p = a.prepare();
-    let r = gearmesh::tolerance::run_sample(&p, &study, a.deviations(), a.force(), a.sweep(), 5)
-        .unwrap();
+    let r = gearmesh::tolerance::run_sample(&a, &p, &study, 5).unwrap();
     // Re-run through the ordinary path with the sample's deviations.
     let (dev, values) = study.sample(a.deviations(), 5);
     assert_eq!(values, r.values);
@@ -450,8 +449,8 @@ fn pitch_and_runout_are_drawn_per_tooth_over_a_revolution() {
         });
     assert!((v0[0] - (hi - lo) * 1e6).abs() < 1e-9, "recorded F_p");
     let p = a.prepare();
-    let r1 = run_study(&p, study, a.deviations(), a.force(), a.sweep(), true).unwrap();
-    let r2 = run_study(&p, study, a.deviations(), a.force(), a.sweep(), false).unwrap();
+    let r1 = run_study(&a, &p, study, true).unwrap();
+    let r2 = run_study(&a, &p, study, false).unwrap();
     assert_eq!(r1, r2);
     let perfect = gearmesh::deviations::PreparedDeviations::new(a.pair(), &Default::default());
     let base = a

@@ -10,8 +10,8 @@
 use std::path::{Path, PathBuf};
 
 use gearmesh::Summary;
-use gearmesh_cli::config::{self, Loaded};
-use gearmesh_cli::runner;
+use gearmesh_report::config::{self, Loaded};
+use gearmesh_report::runner;
 
 /// The folder of the paper examples.
 pub fn examples_dir() -> PathBuf {
@@ -300,7 +300,7 @@ pub fn resolve_with_coupling(
     let pair = v.analysis.pair();
     let force = v.analysis.force();
     let mut points = Vec::new();
-    gearmesh_cli::runner::solve(v, &mut (), |p| {
+    gearmesh_report::runner::solve(v, &mut (), |p| {
         points.push(p.result.clone());
         Ok(())
     })

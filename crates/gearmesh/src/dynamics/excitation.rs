@@ -101,16 +101,38 @@ impl Excitation {
     /// the span n·Δθ (one mesh cycle for `sweep.cycles = 1`; longer spans work unchanged).
     pub fn from_run(pair: &GearPair, force: f64, run: &RunResult) -> Result<Self, DynamicsError> {
         let pts = &run.points;
-        if pts.len() < 4 {
+        let theta: Vec<f64> = pts.iter().map(|p| p.theta).collect();
+        Self::from_series(
+            pair,
+            force,
+            &theta,
+            pts.iter().map(|p| p.result.k_mesh).collect(),
+            pts.iter().map(|p| p.result.nste).collect(),
+            pts.iter().map(|p| p.result.lste).collect(),
+        )
+    }
+
+    /// The adapter from a sweep's series, collected while it streamed past (the same as
+    /// [`Excitation::from_run`] without keeping every position): θ (uniform, from the start of
+    /// the span), K_mesh (N/m), NSTE and LSTE (m) of every position.
+    pub fn from_series(
+        pair: &GearPair,
+        force: f64,
+        theta: &[f64],
+        k_mesh: Vec<f64>,
+        nste: Vec<f64>,
+        lste: Vec<f64>,
+    ) -> Result<Self, DynamicsError> {
+        if theta.len() < 4 {
             return Err(DynamicsError::Excitation(format!(
                 "the sweep has {} positions; the dynamics need at least 4",
-                pts.len()
+                theta.len()
             )));
         }
-        let t0 = pts[0].theta;
-        let dtheta = pts[1].theta - t0;
-        let uniform = pts.iter().enumerate().all(|(i, p)| {
-            (p.theta - t0 - i as f64 * dtheta).abs() <= 1e-9 * dtheta.abs() * (i as f64 + 1.0)
+        let t0 = theta[0];
+        let dtheta = theta[1] - t0;
+        let uniform = theta.iter().enumerate().all(|(i, t)| {
+            (t - t0 - i as f64 * dtheta).abs() <= 1e-9 * dtheta.abs() * (i as f64 + 1.0)
         });
         if dtheta.is_nan() || dtheta <= 0.0 || !uniform {
             return Err(DynamicsError::Excitation(
@@ -118,10 +140,10 @@ impl Excitation {
             ));
         }
         Self::new(
-            pts.len() as f64 * dtheta,
-            pts.iter().map(|p| p.result.k_mesh).collect(),
-            pts.iter().map(|p| p.result.nste).collect(),
-            pts.iter().map(|p| p.result.lste).collect(),
+            theta.len() as f64 * dtheta,
+            k_mesh,
+            nste,
+            lste,
             force,
             pair.pinion.base_radius,
             pair.gear.base_radius,

@@ -1,0 +1,103 @@
+//! `gearmesh run`: loads the input, runs [`gearmesh_report::run::run`] with a progress bar, and
+//! prints the warnings and the summary (or `result.json` with `--format json`).
+
+use std::io::{IsTerminal, Write};
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use gearmesh_report::run::{self, RunOutcome};
+use gearmesh_report::runner::Progress;
+use gearmesh_report::{config, tolerance, Failure};
+
+use crate::cli::{Format, RunArgs};
+use crate::term::print;
+
+/// The indicatif bar of each stage (the sweeps' positions, the tolerance samples): drawn on
+/// stderr only after the stage has taken half a second, only when stderr is a terminal, never
+/// with `--quiet`.
+struct Bar {
+    bar: indicatif::ProgressBar,
+    start: Instant,
+    allowed: bool,
+    shown: bool,
+}
+
+impl Bar {
+    fn new(quiet: bool) -> Self {
+        Self {
+            bar: indicatif::ProgressBar::hidden(),
+            start: Instant::now(),
+            allowed: !quiet && std::io::stderr().is_terminal(),
+            shown: false,
+        }
+    }
+}
+
+impl Progress for Bar {
+    fn start(&mut self, total: u64, unit: &'static str) {
+        let bar = indicatif::ProgressBar::with_draw_target(
+            Some(total),
+            indicatif::ProgressDrawTarget::hidden(),
+        );
+        if let Ok(style) = indicatif::ProgressStyle::with_template(&format!(
+            "{{spinner}} [{{elapsed_precise}}] {{wide_bar}} {{human_pos}}/{{human_len}} {unit} ({{eta}} left)"
+        )) {
+            bar.set_style(style);
+        }
+        self.bar = bar;
+        self.start = Instant::now();
+        self.shown = false;
+    }
+
+    fn advance(&mut self, n: u64) {
+        self.bar.inc(n);
+        if self.allowed && !self.shown && self.start.elapsed() > Duration::from_millis(500) {
+            self.bar
+                .set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            self.shown = true;
+        }
+    }
+
+    fn finish(&mut self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+/// Streams `result.json` from the output folder to `out` (it can be GBs: never read whole).
+fn print_result_json(args: &RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let f =
+        std::fs::File::open(args.out.join("result.json")).context("reading result.json back")?;
+    match std::io::copy(&mut std::io::BufReader::new(f), out) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(anyhow::Error::from(e)
+            .context("printing result.json")
+            .into()),
+        _ => Ok(()),
+    }
+}
+
+/// `gearmesh run`: the report's run, then the notes, warnings and summary on the terminal
+/// (nothing but the notes with `--quiet`).
+pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
+    let loaded = config::load(args.config.as_deref())?;
+    let opts = args.options();
+    let outcome = run::run(&loaded, &opts, &mut Bar::new(args.quiet))?;
+    for n in &outcome.notes {
+        eprintln!("warning: {n}");
+    }
+    if args.quiet {
+        return Ok(outcome);
+    }
+    for w in outcome.warnings() {
+        eprintln!("warning: {w}");
+    }
+    if let Some(t) = &outcome.tolerance {
+        for w in tolerance::sample_warnings(t) {
+            eprintln!("warning: {w}");
+        }
+    }
+    match args.format {
+        Format::Json => print_result_json(args, out)?,
+        Format::Csv | Format::Parquet => print(out, &run::summary_text(&loaded, &opts, &outcome))?,
+    }
+    Ok(outcome)
+}
