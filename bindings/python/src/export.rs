@@ -1,5 +1,5 @@
 //! What a `Result` offers beyond its arrays, each through the CLI's own code (the
-//! `gearmesh-cli` library), so that Python and `gearmesh run` agree by construction:
+//! `gearmesh-report` library), so that Python and `gearmesh run` agree by construction:
 //!
 //! - `to_pandas()` and `components`: the `mesh.csv` / `components.csv` tables (their column
 //!   names with units, `lste_um`; blank cells as NaN) as pandas DataFrames;
@@ -12,13 +12,11 @@
 //! (deterministic: the same numbers as the arrays, bit for bit) rather than keeping every
 //! per-pair compliance of every position in memory.
 
-use std::io::Write;
-
-use gearmesh::{Analysis, InputSpec, PreparedPair};
-use gearmesh_cli::config::Variant;
-use gearmesh_cli::export::{ComponentsTable, MeshTable};
-use gearmesh_cli::runner::VariantResult;
-use gearmesh_cli::table::{Chunk, Rows, Values};
+use gearmesh::{Analysis, InputSpec};
+use gearmesh_report::config::Variant;
+use gearmesh_report::export::{ComponentsTable, MeshTable};
+use gearmesh_report::runner::VariantResult;
+use gearmesh_report::table::{Chunk, Rows, Values};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
@@ -32,10 +30,9 @@ pub fn result(
     py: Python<'_>,
     spec: &InputSpec,
     analysis: &Analysis,
-    prepared: &PreparedPair,
     solved: Solved,
 ) -> BindResult<RunResult> {
-    let summary = crate::summary_json(analysis, prepared, &solved.summary, spec, &solved.warnings)?;
+    let summary = crate::summary_json(analysis, &solved.summary, spec, &solved.warnings)?;
     let summary = convert::json_to_py(py, &summary)?
         .cast_into::<PyDict>()
         .map_err(PyErr::from)?;
@@ -63,7 +60,7 @@ fn resolve(
 ) -> BindResult<VariantResult> {
     let v = variant(spec)?;
     py.detach(|| {
-        gearmesh_cli::runner::solve(&v, &mut (), |p| {
+        gearmesh_report::runner::solve(&v, &mut (), |p| {
             sink(p);
             Ok(())
         })
@@ -74,7 +71,7 @@ fn resolve(
 /// A pandas DataFrame from a table chunk: floats (NaN where the CSV cell is blank), int64, str.
 fn frame<'py>(
     py: Python<'py>,
-    columns: &[gearmesh_cli::table::Column],
+    columns: &[gearmesh_report::table::Column],
     chunk: Chunk,
     what: &'static str,
 ) -> BindResult<Bound<'py, PyAny>> {
@@ -115,7 +112,7 @@ fn table_frame<'py, D: Rows<gearmesh::SweepPoint> + Sync>(
 pub fn mesh_frame<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'py, PyAny>> {
     let analysis = config::analysis(spec)?;
     let def = MeshTable {
-        pair_columns: gearmesh_cli::export::pair_columns(&analysis),
+        pair_columns: gearmesh_report::export::pair_columns(&analysis),
     };
     table_frame(py, spec, def, "Result.to_pandas()")
 }
@@ -133,14 +130,14 @@ pub fn fourier<'py>(
 ) -> BindResult<Bound<'py, PyAny>> {
     let r = resolve(py, spec, |_| {})?;
     let m = r.uniform_cycle().1.len();
-    let max = gearmesh_cli::fourier::max_harmonics(m);
+    let max = gearmesh_report::fourier::max_harmonics(m);
     if harmonics < 1 || harmonics > max {
         return Err(BindError::BadValue(format!(
             "fourier: n = {harmonics} harmonics: must be in [1, {max}] (⌊(M − 1)/2⌋ for the M = {m} samples of a mesh cycle; raise sweep.positions_per_cycle for more)"
         )));
     }
     let mut buf = Vec::new();
-    gearmesh_cli::export::write_fourier(&mut buf, std::slice::from_ref(&r), harmonics, None)
+    gearmesh_report::export::write_fourier(&mut buf, std::slice::from_ref(&r), harmonics, None)
         .map_err(cli_error)?;
     let mut doc: serde_json::Value = serde_json::from_slice(&buf).map_err(cli_error)?;
     let variant = doc["variants"][0].take();
@@ -161,7 +158,7 @@ pub fn fourier<'py>(
 pub fn table<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'py, PyAny>> {
     let r = resolve(py, spec, |_| {})?;
     let mut buf = Vec::new();
-    gearmesh_cli::export::write_table(&mut buf, std::slice::from_ref(&r), false)
+    gearmesh_report::export::write_table(&mut buf, std::slice::from_ref(&r), false)
         .map_err(cli_error)?;
     csv_frame(py, buf, "Result.table()")
 }
@@ -191,7 +188,7 @@ pub fn save(
     components: bool,
     exports: Vec<String>,
 ) -> BindResult<Vec<String>> {
-    use gearmesh_cli::cli::{Format, RunArgs};
+    use gearmesh_report::run::{self, Format, RunOptions};
     let format = match format {
         "csv" => Format::Csv,
         "parquet" => Format::Parquet,
@@ -202,43 +199,30 @@ pub fn save(
             )))
         }
     };
-    let export = exports
+    let exports = exports
         .iter()
         .map(|e| {
             e.parse()
                 .map_err(|m: String| BindError::BadValue(format!("exports: {e:?}: {m}")))
         })
         .collect::<BindResult<Vec<_>>>()?;
+    // The input as `gearmesh run` would read it from a file: the same text, the same loading.
     let text = toml::to_string(&config::spec_table(spec)?).map_err(cli_error)?;
-    // The CLI reads its input from a file: a private temporary one, removed afterwards.
-    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let input =
-        std::env::temp_dir().join(format!("gearmesh-python-{}-{n}.toml", std::process::id()));
-    // create_new: never truncate a file of that name that gearmesh did not write.
-    std::fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&input)
-        .and_then(|mut f| f.write_all(text.as_bytes()))
-        .map_err(|e| BindError::Io(input.clone(), e))?;
-    let args = RunArgs {
-        config: Some(input.clone()),
-        out: dir,
-        export,
+    let loaded = gearmesh_report::config::load_text(&text)?;
+    let opts = RunOptions {
+        exports,
         format,
-        no_plots: !plots,
-        no_components: !components,
-        quiet: true,
-        max_positions: gearmesh_cli::cli::DEFAULT_MAX_POSITIONS,
+        plots,
+        components,
+        ..RunOptions::new(dir)
     };
-    let outcome = py.detach(|| gearmesh_cli::cli::run(&args, &mut std::io::sink()));
-    let _ = std::fs::remove_file(&input);
-    match outcome {
+    match py.detach(|| run::run(&loaded, &opts, &mut ())) {
         Ok(o) => Ok(o.files),
-        Err(gearmesh_cli::Failure::Input(e)) => Err(BindError::Input(e)),
-        Err(gearmesh_cli::Failure::Refused(e)) => Err(BindError::BadValue(format!("save: {e:#}"))),
-        Err(gearmesh_cli::Failure::Other(e)) => Err(BindError::BadValue(format!("save: {e:#}"))),
+        Err(gearmesh_report::Failure::Input(e)) => Err(BindError::Input(e)),
+        Err(gearmesh_report::Failure::Refused(e)) => {
+            Err(BindError::BadValue(format!("save: {e:#}")))
+        }
+        Err(gearmesh_report::Failure::Other(e)) => Err(BindError::BadValue(format!("save: {e:#}"))),
     }
 }
 

@@ -42,44 +42,18 @@ const VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// The geometry block, as the CLI's summary.json writes it ([`gearmesh::geometry::PairReport`]).
 fn geometry_json(prepared: &PreparedPair) -> serde_json::Value {
-    serde_json::to_value(gearmesh::geometry::PairReport::from(prepared.pair())).unwrap_or_default()
+    gearmesh_report::export::geometry_json(prepared.pair())
 }
 
-/// The CLI's `summary.json` content: the engine's `Summary` plus torque, force, positions,
-/// settings, geometry, warnings, input and version.
+/// The CLI's `summary.json` content, from its one builder ([`gearmesh_report::export::summary_json`]).
 fn summary_json(
     analysis: &Analysis,
-    prepared: &PreparedPair,
     summary: &gearmesh::Summary,
     input: &InputSpec,
     warnings: &[gearmesh::Warning],
 ) -> BindResult<serde_json::Value> {
-    let internal = |e: serde_json::Error| BindError::Internal(format!("summary: {e}"));
-    let mut v = serde_json::to_value(summary).map_err(internal)?;
-    let obj = v
-        .as_object_mut()
-        .ok_or_else(|| BindError::Internal("summary is not an object".into()))?;
-    obj.insert("torque_nm".into(), serde_json::json!(analysis.torque()));
-    obj.insert("mesh_force_n".into(), serde_json::json!(analysis.force()));
-    obj.insert(
-        "positions".into(),
-        serde_json::json!(analysis.sweep().len()),
-    );
-    obj.insert(
-        "settings".into(),
-        serde_json::to_value(analysis.settings()).map_err(internal)?,
-    );
-    obj.insert("geometry".into(), geometry_json(prepared));
-    obj.insert(
-        "warnings".into(),
-        serde_json::to_value(warnings).map_err(internal)?,
-    );
-    obj.insert(
-        "input".into(),
-        serde_json::to_value(input).map_err(internal)?,
-    );
-    obj.insert("gearmesh_version".into(), serde_json::json!(VERSION));
-    Ok(v)
+    gearmesh_report::export::summary_json(analysis, summary, input, warnings)
+        .map_err(|e| BindError::Internal(format!("summary: {e}")))
 }
 
 /// The result of a sweep: numpy arrays over the positions (SI units) and the summary.
@@ -332,7 +306,7 @@ impl GearPair {
         let (spec, analysis, dev) = self.variant(torque_nm, deviations)?;
         let dev = dev.as_ref().unwrap_or(&self.deviations);
         let solved = solve::sweep(py, &analysis, &self.prepared, dev, Keep::Columns)?;
-        export::result(py, &spec, &analysis, &self.prepared, solved)
+        export::result(py, &spec, &analysis, solved)
     }
 }
 

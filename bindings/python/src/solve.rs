@@ -120,7 +120,7 @@ pub fn sweep(
     let n = analysis.sweep().len();
     // Tooth pairs at θ_loc = 0, the most over the cycle (a helical contact line spans b tan β_b
     // more of the line of action): the CLI's mesh.csv columns.
-    let pair_columns = gearmesh_cli::export::pair_columns(analysis);
+    let pair_columns = gearmesh_report::export::pair_columns(analysis);
     let mut columns = match keep {
         Keep::Columns => Columns::new(pair_columns, n),
         Keep::Summary { full: true } => Columns::new(0, n),

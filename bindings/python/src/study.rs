@@ -32,22 +32,26 @@ pub fn run_if_study<'py>(
     }
 }
 
+/// One solve of `analysis` (interruptible, the GIL released): the Python `Result` and the
+/// study's summary row come from this one run.
 fn solve_spec(
     py: Python<'_>,
     spec: &InputSpec,
     analysis: &gearmesh::Analysis,
-) -> BindResult<crate::RunResult> {
+) -> BindResult<(crate::RunResult, gearmesh::Summary)> {
     let prepared = py.detach(|| analysis.prepare());
     let dev = PreparedDeviations::new(analysis.pair(), analysis.deviations());
     let solved = solve::sweep(py, analysis, &prepared, &dev, Keep::Columns)?;
-    export::result(py, spec, analysis, &prepared, solved)
+    let summary = solved.summary.clone();
+    Ok((export::result(py, spec, analysis, solved)?, summary))
 }
 
-/// A `[study]`: every variant as the CLI builds it, each a `Result`, plus `study_summary.csv`.
+/// A `[study]`: every variant as the CLI builds it, each a `Result` (one solve each), plus
+/// `study_summary.csv` from the CLI's table.
 fn parameter_study<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'py, PyDict>> {
     let text = toml::to_string(&config::spec_table(spec)?)
         .map_err(|e| BindError::Internal(e.to_string()))?;
-    let loaded = gearmesh_cli::config::load_text(&text)?;
+    let loaded = gearmesh_report::config::load_text(&text)?;
     let study = loaded
         .study
         .as_ref()
@@ -55,16 +59,23 @@ fn parameter_study<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'
     let results = PyList::empty(py);
     let mut summaries = Vec::new();
     for v in &loaded.variants {
-        let r = solve_spec(py, &v.spec, &v.analysis)?;
-        // The summary row as the CLI writes it (study_summary.csv).
-        let solved = gearmesh_cli::runner::solve(v, &mut (), |_| Ok(()))
-            .map_err(|e| BindError::Internal(format!("{e:#}")))?;
-        summaries.push(solved);
+        let (r, summary) = solve_spec(py, &v.spec, &v.analysis)?;
+        summaries.push((v.number, v.value_text(), summary));
         results.append(Py::new(py, r)?)?;
     }
     let mut csv = Vec::new();
-    gearmesh_cli::export::write_study_summary(&mut csv, &study.key, &summaries)
-        .map_err(|e| BindError::Internal(e.to_string()))?;
+    gearmesh_report::export::write_study_summary(
+        &mut csv,
+        &study.key,
+        summaries.iter().map(|(variant, value, summary)| {
+            gearmesh_report::export::StudySummaryRow {
+                variant: *variant,
+                value,
+                summary,
+            }
+        }),
+    )
+    .map_err(|e| BindError::Internal(e.to_string()))?;
     let out = PyDict::new(py);
     out.set_item("kind", "study")?;
     out.set_item("key", &study.key)?;
@@ -73,7 +84,7 @@ fn parameter_study<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'
         loaded
             .variants
             .iter()
-            .map(gearmesh_cli::config::Variant::value_text)
+            .map(gearmesh_report::config::Variant::value_text)
             .collect::<Vec<_>>(),
     )?;
     out.set_item("variants", results)?;
@@ -81,44 +92,28 @@ fn parameter_study<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'
     Ok(out)
 }
 
-/// A `[tolerance]` study: the nominal `Result`, `tolerance.csv` and `tolerance_summary.json`.
+/// A `[tolerance]` study: the nominal `Result`, `tolerance.csv` and `tolerance_summary.json`,
+/// through the engine's study and the CLI's table and summary.
 fn tolerance_study<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'py, PyDict>> {
     let analysis = config::analysis(spec)?;
     let study = analysis
         .tolerance()
         .cloned()
         .ok_or_else(|| BindError::Internal("a [tolerance] table without a study".into()))?;
-    let nominal = solve_spec(py, spec, &analysis)?;
+    let (nominal, _) = solve_spec(py, spec, &analysis)?;
     let prepared = py.detach(|| analysis.prepare());
-    let result = py.detach(|| {
-        gearmesh::tolerance::run_study(
-            &prepared,
-            &study,
-            analysis.deviations(),
-            analysis.force(),
-            analysis.sweep(),
-            true,
-        )
-    })?;
-    let def = gearmesh_cli::export::ToleranceTable {
-        parameters: study.vary().iter().map(|(k, _, _)| k.clone()).collect(),
-    };
+    // The engine's study (every sample through the sweep driver), as the CLI runs it.
+    let result =
+        py.detach(|| gearmesh::tolerance::run_study(&analysis, &prepared, &study, true))?;
     let mut csv = Vec::new();
-    gearmesh_cli::table::write_all(
+    gearmesh_report::table::write_all(
         &mut csv,
-        gearmesh_cli::table::TableFormat::Csv,
-        def,
+        gearmesh_report::table::TableFormat::Csv,
+        gearmesh_report::export::ToleranceTable::new(&study),
         &result.samples,
     )
     .map_err(|e| BindError::Internal(e.to_string()))?;
-    let summary = serde_json::json!({
-        "samples": study.samples(),
-        "seed": study.seed(),
-        "positions_per_cycle": analysis.sweep().positions_per_cycle,
-        "lste_pp_um": result.lste_pp_um,
-        "k_mesh_mean_n_per_m": result.k_mesh_mean_n_per_m,
-        "k_mesh_ripple_n_per_m": result.k_mesh_ripple_n_per_m,
-    });
+    let summary = gearmesh_report::tolerance::summary_json(&analysis, &study, &result);
     let out = PyDict::new(py);
     out.set_item("kind", "tolerance")?;
     out.set_item("nominal", Py::new(py, nominal)?)?;
