@@ -859,13 +859,85 @@ pub(crate) struct CheckedInput {
     pub(crate) lead: crate::lead::LeadModifications,
 }
 
+/// The `[pair]` keys in SI, transverse (a helical pair is computed in the transverse plane,
+/// docs/model.md §22.1), with the normal module and pressure angle beside them.
+struct PairKeys {
+    /// Transverse module m_t (m).
+    module: Option<f64>,
+    /// Transverse pressure angle α_t (rad).
+    pa: Option<f64>,
+    /// Face width (mm).
+    width: Option<f64>,
+    /// `pair.center_distance_mm`: None when not given, Some(None) when out of range.
+    center: Option<Option<f64>>,
+    /// Helix angle β (rad).
+    beta: Option<f64>,
+    /// Normal module (m) and pressure angle (rad).
+    normal: (Option<f64>, Option<f64>),
+    /// cos β (1 for spur), the scale from normal to transverse lengths.
+    scale: f64,
+}
+
 impl InputSpec {
     /// Checks every key of the input, reporting every problem at once (the physical guards and
-    /// the tolerance study follow in `TryFrom<&InputSpec> for Analysis`).
+    /// the tolerance study follow in `TryFrom<&InputSpec> for Analysis`). The steps: the pair
+    /// keys, the gears, the load and sweep, the profile error, the pair itself, its deviations
+    /// and faults, the span, the lead and slices, the dynamics.
     pub(crate) fn check(&self) -> Result<CheckedInput, InputError> {
-        let spec = self;
         let mut c = Collector(Vec::new());
-        let module = match spec.pair.module_mm {
+        let keys = self.check_pair_keys(&mut c);
+        let (pinion, gear) = self.check_gears(&mut c, &keys);
+        let torque = c.number(
+            "load.torque_nm",
+            self.load.torque_nm,
+            TORQUE_RANGE_NM,
+            "N·m",
+        );
+        let ppc = self.check_sweep_keys(&mut c);
+        let harmonics = self.check_profile_error(&mut c);
+        let pair = match (pinion, gear) {
+            (Some(p), Some(g)) => self.build_pair(&mut c, &keys, p, g),
+            _ => None,
+        };
+        let mut deviations = Deviations {
+            profile_error: harmonics,
+            ..Deviations::default()
+        };
+        let mut faults = crate::faults::Faults::default();
+        if let Some(pair) = &pair {
+            self.check_deviations(&mut c, pair, &mut deviations);
+            faults = self.check_faults(&mut c, pair);
+        }
+        let cycles = self.check_span(&mut c, pair.as_ref(), ppc);
+        let lead = helical_checks::lead(&mut c, self);
+        let slices = helical_checks::slices(&mut c, self, keys.beta.unwrap_or(0.0), &lead);
+        if let Some(d) = &self.dynamics {
+            c.0.extend(d.problems());
+        }
+        if !c.0.is_empty() {
+            return Err(InputError { problems: c.0 });
+        }
+        let (Some(pair), Some(torque)) = (pair, torque) else {
+            return Err(InputError { problems: c.0 });
+        };
+        Ok(CheckedInput {
+            pair,
+            settings: self.model_settings(slices),
+            deviations,
+            torque,
+            sweep: Sweep {
+                positions_per_cycle: ppc as usize,
+                cycles: cycles as usize,
+                span: self.sweep.span,
+            },
+            faults,
+            lead,
+        })
+    }
+
+    /// The `[pair]` keys and the helix angle.
+    fn check_pair_keys(&self, c: &mut Collector) -> PairKeys {
+        let module = match self.pair.module_mm {
             None => {
                 c.missing("pair.module_mm", "module in mm");
                 None
@@ -874,18 +946,18 @@ impl InputSpec {
         };
         let pa = c.number(
             "pair.pressure_angle_deg",
-            spec.pair.pressure_angle_deg,
+            self.pair.pressure_angle_deg,
             const { crate::keys::range("pair.pressure_angle_deg") },
             "degrees",
         );
-        let width = match spec.pair.face_width_mm {
+        let width = match self.pair.face_width_mm {
             None => {
                 c.missing("pair.face_width_mm", "face width in mm");
                 None
             }
             Some(w) => c.number("pair.face_width_mm", w, FACE_WIDTH_RANGE_MM, "mm"),
         };
-        let center = spec.pair.center_distance_mm.map(|a| {
+        let center = self.pair.center_distance_mm.map(|a| {
             c.number(
                 "pair.center_distance_mm",
                 a,
@@ -895,50 +967,63 @@ impl InputSpec {
         });
         let (module, pa) = (module.map(|m| m * 1e-3), pa.map(f64::to_radians));
         // Helical pairs are computed in the transverse plane (docs/model.md §22.1).
-        let beta = helical_checks::helix_angle(&mut c, spec);
+        let beta = helical_checks::helix_angle(c, self);
         let normal = (module, pa);
         let (module, pa) = helical_checks::transverse(module, pa, beta);
         let scale = match beta {
             Some(b) if b != 0.0 => b.cos(),
             _ => 1.0,
         };
-        let form = spec.model.resolved().tooth_form;
-        // The rack is checked in its own (normal) plane.
+        PairKeys {
+            module,
+            pa,
+            width,
+            center,
+            beta,
+            normal,
+            scale,
+        }
+    }
+
+    /// The pinion and the gear: their keys, the rack (checked in its own, normal plane) and the
+    /// generated or given tooth form.
+    fn check_gears(&self, c: &mut Collector, k: &PairKeys) -> (Option<Gear>, Option<Gear>) {
+        let form = self.model.resolved().tooth_form;
         let (pinion_spec, gear_spec) = (
-            rack_gear_spec(&mut c, "pinion", &spec.pinion, form, normal.1),
-            rack_gear_spec(&mut c, "gear", &spec.gear, form, normal.1),
+            rack_gear_spec(c, "pinion", &self.pinion, form, k.normal.1),
+            rack_gear_spec(c, "gear", &self.gear, form, k.normal.1),
         );
         let pinion = validate_gear(
-            &mut c,
+            c,
             "pinion",
             &pinion_spec.0,
-            module,
-            pa,
+            k.module,
+            k.pa,
             pinion_spec.1.is_none(),
-            scale,
+            k.scale,
         );
         let gear = validate_gear(
-            &mut c,
+            c,
             "gear",
             &gear_spec.0,
-            module,
-            pa,
+            k.module,
+            k.pa,
             gear_spec.1.is_none(),
-            scale,
+            k.scale,
         );
-        let helix = match (beta, normal.1) {
+        let helix = match (k.beta, k.normal.1) {
             (Some(b), Some(an)) if b != 0.0 => Some((an, b.cos())),
             _ => None,
         };
-        let pinion = generate_gear(&mut c, "pinion", pinion, pinion_spec.1, module, pa, helix);
-        let gear = generate_gear(&mut c, "gear", gear, gear_spec.1, module, pa, helix);
-        let torque = c.number(
-            "load.torque_nm",
-            spec.load.torque_nm,
-            TORQUE_RANGE_NM,
-            "N·m",
-        );
-        let ppc = spec.sweep.positions_per_cycle;
+        (
+            generate_gear(c, "pinion", pinion, pinion_spec.1, k.module, k.pa, helix),
+            generate_gear(c, "gear", gear, gear_spec.1, k.module, k.pa, helix),
+        )
+    }
+
+    /// `sweep.positions_per_cycle` and `sweep.cycles`; returns the positions per cycle.
+    fn check_sweep_keys(&self, c: &mut Collector) -> i64 {
+        let ppc = self.sweep.positions_per_cycle;
         if !(POSITIONS_RANGE.0..=POSITIONS_RANGE.1).contains(&ppc) {
             c.push(
                 "sweep.positions_per_cycle",
@@ -949,176 +1034,162 @@ impl InputSpec {
                 ),
             );
         }
-        if !(CYCLES_RANGE.0..=CYCLES_RANGE.1).contains(&spec.sweep.cycles) {
+        if !(CYCLES_RANGE.0..=CYCLES_RANGE.1).contains(&self.sweep.cycles) {
             c.push(
                 "sweep.cycles",
-                spec.sweep.cycles,
+                self.sweep.cycles,
                 format!(
                     "must be an integer in [{}, {}]",
                     CYCLES_RANGE.0, CYCLES_RANGE.1
                 ),
             );
-        } else if ppc.saturating_mul(spec.sweep.cycles) > MAX_POSITIONS {
+        } else if ppc.saturating_mul(self.sweep.cycles) > MAX_POSITIONS {
             c.push(
                 "sweep.cycles",
-                spec.sweep.cycles,
+                self.sweep.cycles,
                 format!(
                     "with positions_per_cycle = {ppc} gives {} positions; at most {MAX_POSITIONS} are allowed",
-                    ppc.saturating_mul(spec.sweep.cycles)
+                    ppc.saturating_mul(self.sweep.cycles)
                 ),
             );
         }
+        ppc
+    }
+
+    /// The `[profile_error]` harmonics (SI).
+    fn check_profile_error(&self, c: &mut Collector) -> Vec<Harmonic> {
         let mut harmonics = Vec::new();
-        if let Some(pe) = &spec.profile_error {
-            for (i, h) in pe.harmonics.iter().enumerate() {
-                let key = |k: &str| format!("profile_error.harmonics[{i}].{k}");
-                let order = if (0..=10_000).contains(&h.order) {
-                    Some(h.order as u32)
-                } else {
-                    c.push(key("order"), h.order, "must be an integer in [0, 10000]");
-                    None
-                };
-                let a = c.number(
-                    &key("amplitude_um"),
-                    h.amplitude_um,
-                    Range::closed(-1e4, 1e4),
-                    "µm",
-                );
-                let p = c.number(
-                    &key("phase_rad"),
-                    h.phase_rad,
-                    Range::closed(-1e6, 1e6),
-                    "rad",
-                );
-                if let (Some(order), Some(a), Some(phase)) = (order, a, p) {
-                    harmonics.push(Harmonic {
-                        order,
-                        amplitude: a * 1e-6,
-                        phase,
-                    });
-                }
+        let Some(pe) = &self.profile_error else {
+            return harmonics;
+        };
+        for (i, h) in pe.harmonics.iter().enumerate() {
+            let key = |k: &str| format!("profile_error.harmonics[{i}].{k}");
+            let order = if (0..=10_000).contains(&h.order) {
+                Some(h.order as u32)
+            } else {
+                c.push(key("order"), h.order, "must be an integer in [0, 10000]");
+                None
+            };
+            let a = c.number(
+                &key("amplitude_um"),
+                h.amplitude_um,
+                Range::closed(-1e4, 1e4),
+                "µm",
+            );
+            let p = c.number(
+                &key("phase_rad"),
+                h.phase_rad,
+                Range::closed(-1e6, 1e6),
+                "rad",
+            );
+            if let (Some(order), Some(a), Some(phase)) = (order, a, p) {
+                harmonics.push(Harmonic {
+                    order,
+                    amplitude: a * 1e-6,
+                    phase,
+                });
             }
         }
-        let pair = match (module, pa, width, pinion, gear, center.unwrap_or(Some(0.0))) {
-            (Some(m), Some(pa), Some(w), Some(p), Some(g), Some(_)) => 'build: {
-                let a = spec.pair.center_distance_mm.map(|a| a * 1e-3);
-                if g.internal && g.teeth <= p.teeth {
-                    c.push(
-                        "gear.teeth",
-                        g.teeth,
-                        format!(
-                            "an internal gear needs more teeth than its pinion (pinion.teeth = {})",
-                            p.teeth
-                        ),
-                    );
-                    break 'build None;
-                }
-                if let Some(a) = a {
-                    let rb = crate::geometry::centre_base_radii(&p, &g);
-                    let what = if g.internal {
-                        "the difference"
-                    } else {
-                        "the sum"
-                    };
-                    if a <= rb {
-                        c.push(
-                            "pair.center_distance_mm",
-                            shown(a * 1e3),
-                            format!("must exceed {what} of the base radii {:.4} mm", rb * 1e3),
-                        );
-                    }
-                }
-                let mut pair = GearPair::new(m, pa, w * 1e-3, p, g, a);
-                if let (Some(b), (Some(mn), Some(an))) = (beta, normal) {
-                    if b != 0.0 {
-                        pair = pair.with_helix(crate::geometry::Helix::new(b, mn, an, w * 1e-3));
-                    }
-                }
-                check_kinematics(&mut c, &pair, a.is_some());
-                helical_checks::check_overlap(&mut c, spec, &pair);
-                crate::validation::check_mesh(&mut c.0, &pair, a.is_some());
-                crate::validation::internal::check_internal(&mut c.0, &pair);
-                crate::validation::check_fits(&mut c.0, &pair, spec.model.fillet);
-                check_form_circles(&mut c, &pair);
-                Some(pair)
-            }
-            _ => None,
+        harmonics
+    }
+
+    /// The pair of two valid gears: the internal-gear and centre-distance rules, the helix, the
+    /// kinematics, the mesh, the fits and the form circles.
+    fn build_pair(&self, c: &mut Collector, k: &PairKeys, p: Gear, g: Gear) -> Option<GearPair> {
+        let (Some(m), Some(pa), Some(w), Some(_)) =
+            (k.module, k.pa, k.width, k.center.unwrap_or(Some(0.0)))
+        else {
+            return None;
         };
+        let a = self.pair.center_distance_mm.map(|a| a * 1e-3);
+        if g.internal && g.teeth <= p.teeth {
+            c.push(
+                "gear.teeth",
+                g.teeth,
+                format!(
+                    "an internal gear needs more teeth than its pinion (pinion.teeth = {})",
+                    p.teeth
+                ),
+            );
+            return None;
+        }
+        if let Some(a) = a {
+            let rb = crate::geometry::centre_base_radii(&p, &g);
+            let what = if g.internal {
+                "the difference"
+            } else {
+                "the sum"
+            };
+            if a <= rb {
+                c.push(
+                    "pair.center_distance_mm",
+                    shown(a * 1e3),
+                    format!("must exceed {what} of the base radii {:.4} mm", rb * 1e3),
+                );
+            }
+        }
+        let mut pair = GearPair::new(m, pa, w * 1e-3, p, g, a);
+        if let (Some(b), (Some(mn), Some(an))) = (k.beta, k.normal) {
+            if b != 0.0 {
+                pair = pair.with_helix(crate::geometry::Helix::new(b, mn, an, w * 1e-3));
+            }
+        }
+        check_kinematics(c, &pair, a.is_some());
+        helical_checks::check_overlap(c, self, &pair);
+        crate::validation::check_mesh(&mut c.0, &pair, a.is_some());
+        crate::validation::internal::check_internal(&mut c.0, &pair);
+        crate::validation::check_fits(&mut c.0, &pair, self.model.fillet);
+        check_form_circles(c, &pair);
+        Some(pair)
+    }
+
+    /// Tip reliefs, measured profile tables and per-tooth deviations of both gears.
+    fn check_deviations(&self, c: &mut Collector, pair: &GearPair, d: &mut Deviations) {
+        if let Some(r) = &self.pinion.tip_relief {
+            d.pinion_relief = validate_relief(c, "pinion", r, pair, Side::Pinion);
+        }
+        if let Some(r) = &self.gear.tip_relief {
+            d.gear_relief = validate_relief(c, "gear", r, pair, Side::Gear);
+        }
+        if let Some(t) = &self.pinion.profile_deviation {
+            d.pinion_table = validate_table(c, "pinion", t, &pair.pinion);
+        }
+        if let Some(t) = &self.gear.profile_deviation {
+            d.gear_table = validate_table(c, "gear", t, &pair.gear);
+        }
+        d.pinion_teeth = validate_teeth(c, "pinion", &self.pinion, pair, Side::Pinion);
+        d.gear_teeth = validate_teeth(c, "gear", &self.gear, pair, Side::Gear);
+    }
+
+    /// Cracks, spalls and broken teeth of both gears.
+    fn check_faults(&self, c: &mut Collector, pair: &GearPair) -> crate::faults::Faults {
         let mut faults = crate::faults::Faults::default();
-        let mut deviations = Deviations {
-            profile_error: harmonics,
-            ..Deviations::default()
-        };
-        if let Some(pair) = &pair {
-            if let Some(r) = &spec.pinion.tip_relief {
-                deviations.pinion_relief = validate_relief(&mut c, "pinion", r, pair, Side::Pinion);
+        for (name, g, side) in [
+            ("pinion", &self.pinion, Side::Pinion),
+            ("gear", &self.gear, Side::Gear),
+        ] {
+            let mut f = fault_checks::validate_faults(c, name, g.crack.as_ref(), pair, side);
+            fault_checks::validate_spalls(c, name, g.spall.as_ref(), pair, side, &mut f);
+            fault_checks::validate_broken(c, name, g.broken_tooth.as_ref(), pair, side, &mut f);
+            match side {
+                Side::Pinion => faults.pinion = f,
+                Side::Gear => faults.gear = f,
             }
-            if let Some(r) = &spec.gear.tip_relief {
-                deviations.gear_relief = validate_relief(&mut c, "gear", r, pair, Side::Gear);
-            }
-            if let Some(t) = &spec.pinion.profile_deviation {
-                deviations.pinion_table = validate_table(&mut c, "pinion", t, &pair.pinion);
-            }
-            if let Some(t) = &spec.gear.profile_deviation {
-                deviations.gear_table = validate_table(&mut c, "gear", t, &pair.gear);
-            }
-            deviations.pinion_teeth =
-                validate_teeth(&mut c, "pinion", &spec.pinion, pair, Side::Pinion);
-            deviations.gear_teeth = validate_teeth(&mut c, "gear", &spec.gear, pair, Side::Gear);
-            faults.pinion = fault_checks::validate_faults(
-                &mut c,
-                "pinion",
-                spec.pinion.crack.as_ref(),
-                pair,
-                Side::Pinion,
-            );
-            fault_checks::validate_spalls(
-                &mut c,
-                "pinion",
-                spec.pinion.spall.as_ref(),
-                pair,
-                Side::Pinion,
-                &mut faults.pinion,
-            );
-            fault_checks::validate_broken(
-                &mut c,
-                "pinion",
-                spec.pinion.broken_tooth.as_ref(),
-                pair,
-                Side::Pinion,
-                &mut faults.pinion,
-            );
-            faults.gear = fault_checks::validate_faults(
-                &mut c,
-                "gear",
-                spec.gear.crack.as_ref(),
-                pair,
-                Side::Gear,
-            );
-            fault_checks::validate_spalls(
-                &mut c,
-                "gear",
-                spec.gear.spall.as_ref(),
-                pair,
-                Side::Gear,
-                &mut faults.gear,
-            );
-            fault_checks::validate_broken(
-                &mut c,
-                "gear",
-                spec.gear.broken_tooth.as_ref(),
-                pair,
-                Side::Gear,
-                &mut faults.gear,
-            );
         }
-        let cycles = match (&pair, spec.sweep.span) {
-            (_, Span::MeshCycle) => spec.sweep.cycles,
+        faults
+    }
+
+    /// The mesh cycles of `sweep.span` (fixed by the span unless it is one mesh cycle), and the
+    /// total positions it implies.
+    fn check_span(&self, c: &mut Collector, pair: Option<&GearPair>, ppc: i64) -> i64 {
+        let sweep = &self.sweep;
+        let cycles = match (pair, sweep.span) {
+            (_, Span::MeshCycle) => sweep.cycles,
             (Some(p), span) => {
-                if spec.sweep.cycles != 1 {
+                if sweep.cycles != 1 {
                     c.push(
                         "sweep.cycles",
-                        spec.sweep.cycles,
+                        sweep.cycles,
                         format!(
                             "cannot be combined with span = \"{}\" (the span fixes the number of mesh cycles); remove it or use span = \"mesh_cycle\"",
                             span.name()
@@ -1129,55 +1200,37 @@ impl InputSpec {
             }
             (None, _) => 1,
         };
-        if spec.sweep.span != Span::MeshCycle
+        if sweep.span != Span::MeshCycle
             && ppc.saturating_mul(cycles) > MAX_POSITIONS
             && (POSITIONS_RANGE.0..=POSITIONS_RANGE.1).contains(&ppc)
         {
             c.push(
                 "sweep.span",
-                format!("\"{}\"", spec.sweep.span.name()),
+                format!("\"{}\"", sweep.span.name()),
                 format!(
                     "is {cycles} mesh cycles: with positions_per_cycle = {ppc} that is {} positions; at most {MAX_POSITIONS} are allowed (lower positions_per_cycle)",
                     ppc.saturating_mul(cycles)
                 ),
             );
         }
-        let lead = helical_checks::lead(&mut c, spec);
-        let slices = helical_checks::slices(&mut c, spec, beta.unwrap_or(0.0), &lead);
-        if let Some(d) = &spec.dynamics {
-            c.0.extend(d.problems());
-        }
-        if !c.0.is_empty() {
-            return Err(InputError { problems: c.0 });
-        }
-        let (Some(pair), Some(torque)) = (pair, torque) else {
-            return Err(InputError { problems: c.0 });
-        };
-        let m = &spec.model;
+        cycles
+    }
+
+    /// The model settings of `[model]`, with the checked number of slices.
+    fn model_settings(&self, slices: u16) -> ModelSettings {
+        let m = &self.model;
         let r = m.resolved();
-        Ok(CheckedInput {
-            pair,
-            settings: ModelSettings {
-                contact: r.contact,
-                coupling: m.coupling,
-                fillet: m.fillet,
-                tooth_modulus: r.tooth_modulus,
-                coupling_side: m.coupling_side,
-                evaluation: m.evaluation,
-                extended_contact: r.extended_contact,
-                slices,
-                slice_coupling: m.slice_coupling,
-            },
-            deviations,
-            torque,
-            sweep: Sweep {
-                positions_per_cycle: ppc as usize,
-                cycles: cycles as usize,
-                span: spec.sweep.span,
-            },
-            faults,
-            lead,
-        })
+        ModelSettings {
+            contact: r.contact,
+            coupling: m.coupling,
+            fillet: m.fillet,
+            tooth_modulus: r.tooth_modulus,
+            coupling_side: m.coupling_side,
+            evaluation: m.evaluation,
+            extended_contact: r.extended_contact,
+            slices,
+            slice_coupling: m.slice_coupling,
+        }
     }
 }
 
