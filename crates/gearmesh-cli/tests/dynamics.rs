@@ -2,20 +2,8 @@
 //! reports, ISO 6336-1 beside the model, and bad input.
 
 mod common;
-use common::{gearmesh, text};
+use common::{gearmesh, text, TABLE1 as PAIR};
 use std::path::Path;
-
-const PAIR: &str = r#"
-[pair]
-module_mm = 1.0
-face_width_mm = 20.0
-[pinion]
-teeth = 40
-bore_radius_mm = 6.0
-[gear]
-teeth = 40
-bore_radius_mm = 6.0
-"#;
 
 fn run(dir: &Path, dynamics: &str, extra: &[&str]) -> std::process::Output {
     let f = dir.join("pair.toml");

@@ -9,9 +9,8 @@ use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_gearmesh");
 
-const TABLE1: &str = "[pair]\nmodule_mm = 1.0\nface_width_mm = 20.0\n\
-                      [pinion]\nteeth = 40\nbore_radius_mm = 6.0\n\
-                      [gear]\nteeth = 40\nbore_radius_mm = 6.0\n";
+mod common;
+use common::TABLE1;
 
 fn write_input(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);

@@ -15,6 +15,8 @@
 //!
 //! The whole file runs in about 2.5 s at the test profile (measured 2.4 s).
 
+mod common;
+
 use std::path::Path;
 
 use gearmesh::keys::known_keys;
@@ -229,12 +231,10 @@ fn harmonic() -> impl Strategy<Value = toml::Value> {
 }
 
 fn table1_table() -> toml::Table {
-    toml::from_str(
-        "[pair]\nmodule_mm = 1.0\nface_width_mm = 20.0\n\
-         [pinion]\nteeth = 40\nbore_radius_mm = 6.0\n\
-         [gear]\nteeth = 40\nbore_radius_mm = 6.0\n\
-         [sweep]\npositions_per_cycle = 8\n",
-    )
+    toml::from_str(&format!(
+        "{}[sweep]\npositions_per_cycle = 8\n",
+        common::TABLE1
+    ))
     .unwrap()
 }
 

@@ -4,7 +4,8 @@
 use gearmesh::validation::guards::{single_pair_stiffness, MAX_DEVIATION_MODULE, STIFFNESS_FACTOR};
 use gearmesh::{Analysis, InputError};
 
-const BASE: &str = "[pair]\nmodule_mm = 1.0\nface_width_mm = 20.0\n[pinion]\nteeth = 40\nbore_radius_mm = 6.0\n[gear]\nteeth = 40\nbore_radius_mm = 6.0\n";
+mod common;
+use common::TABLE1 as BASE;
 
 fn refused(text: &str) -> InputError {
     Analysis::from_toml(text).expect_err("accepted")

@@ -2,6 +2,8 @@
 //! an input without the key gives, every fixed range is the one the checks apply and quote (and
 //! the one docs/input.md lists), and `ModelSettings::default()` is the documented default model.
 
+mod common;
+
 use std::path::Path;
 
 use gearmesh::keys::KEYS;
@@ -141,9 +143,7 @@ fn set(text: &str, table: &str, key: &str, value: &str) -> String {
 
 #[test]
 fn the_checks_refuse_outside_the_table_range_and_quote_it() {
-    let base = "[pair]\nmodule_mm = 1.0\nface_width_mm = 20.0\n\
-                [pinion]\nteeth = 40\nbore_radius_mm = 6.0\n\
-                [gear]\nteeth = 40\nbore_radius_mm = 6.0\n";
+    let base = common::TABLE1;
     let mut checked = 0;
     for k in KEYS {
         let Some(r) = k.range else { continue };

@@ -5,6 +5,13 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// The paper's Table 1 pair (z = 40/40, m = 1 mm, W = 20 mm, r_int = 6 mm; every other key at
+/// its default, as `InputSpec::paper_table1()`), the input most tests start from. Further tables
+/// (`[sweep]`, `[pinion.tip_relief]`, …) may follow it.
+pub const TABLE1: &str = "[pair]\nmodule_mm = 1.0\nface_width_mm = 20.0\n\
+                          [pinion]\nteeth = 40\nbore_radius_mm = 6.0\n\
+                          [gear]\nteeth = 40\nbore_radius_mm = 6.0\n";
+
 /// Runs the `gearmesh` binary with `args` in `cwd`.
 pub fn gearmesh(args: &[&str], cwd: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_gearmesh"))
