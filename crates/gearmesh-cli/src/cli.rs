@@ -81,8 +81,9 @@ pub struct RunArgs {
     /// refused (exit 2) and left untouched. Locked while the run writes (`.NAME.gearmesh-lock`).
     #[arg(long, short, default_value = "gearmesh-out")]
     pub out: PathBuf,
-    /// Most positions one run may solve: sweep positions × study variants, plus tolerance
-    /// samples × positions per cycle. Larger runs are refused with the estimate.
+    /// Most work one run may do, in spur positions: sweep positions × study variants, plus
+    /// tolerance samples × positions per cycle, a sliced position counted by its cost (its
+    /// contacts). Larger runs are refused with the estimate of time and table size.
     #[arg(long, value_name = "N", default_value_t = run::DEFAULT_MAX_POSITIONS)]
     pub max_positions: u64,
     /// Extra exports for dynamic models: `fourier:N` (fourier.json, the first N harmonics of

@@ -89,7 +89,7 @@ pub fn solve(
     spec: &DynamicsSpec,
     excitation: ExcitationSamples,
 ) -> Result<DynamicsRun, Failure> {
-    let config = spec.resolve(a.pair(), a.deviations(), a.sweep())?;
+    let config = spec.resolve(a)?;
     let ex = excitation.excitation(a).map_err(anyhow::Error::from)?;
     let slow = dynamics::check_speeds(
         &ex,

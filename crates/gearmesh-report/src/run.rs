@@ -83,10 +83,6 @@ impl std::str::FromStr for Export {
 /// position with CSV output (BENCHMARKS.md), and ≈ 15 GB of `mesh.csv`.
 pub const DEFAULT_MAX_POSITIONS: u64 = 100_000_000;
 
-/// Bytes of `mesh.csv` per position, for the size estimate in the refusal (≈ 150 for the Table 1
-/// pair with its per-pair columns).
-const CSV_BYTES_PER_POSITION: u64 = 150;
-
 /// What to write, and where.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
@@ -179,42 +175,39 @@ fn check_exports(opts: &RunOptions, loaded: &Loaded) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Checks the total work of the run against the limit.
+/// Checks the total work of the run (`gearmesh::work`: positions × contacts per position over
+/// every variant and tolerance sample) against the limit, counted in spur-position equivalents
+/// (the run's estimated time over that of one spur position), before anything is written; the
+/// refusal says how long it would take and how many GB of tables it would write.
 fn check_work(opts: &RunOptions, loaded: &Loaded) -> Result<(), Failure> {
-    let sweeps: u64 = loaded
+    let work = loaded
         .variants
         .iter()
-        .map(|v| v.analysis.sweep().len() as u64)
-        .sum();
-    let samples: u64 = loaded
-        .variants
-        .iter()
-        .filter_map(|v| {
-            v.analysis.tolerance().map(|t| {
-                (t.samples() as u64).saturating_mul(v.analysis.sweep().positions_per_cycle as u64)
-            })
-        })
-        .fold(0, u64::saturating_add);
-    let total = sweeps.saturating_add(samples);
-    if total > opts.max_positions {
-        return Err(Failure::input(
-            "--max-positions",
-            &opts.max_positions.to_string(),
-            format!(
-                "this run would solve {total} positions ({sweeps} in the sweep{} over {} variant(s){}), about {:.1} GB of CSV and {:.0} s of one core at 1.5 µs per position: reduce sweep.positions_per_cycle, sweep.cycles, the study values or tolerance.samples, or raise the limit with --max-positions {total}",
-                if loaded.study.is_some() { "s" } else { "" },
-                loaded.variants.len(),
-                if samples > 0 {
-                    format!(", plus {samples} for the tolerance samples")
-                } else {
-                    String::new()
-                },
-                (sweeps.saturating_mul(CSV_BYTES_PER_POSITION)) as f64 / 1e9,
-                total as f64 * 1.5e-6
-            ),
-        ));
+        .map(|v| gearmesh::work::estimate(&v.analysis))
+        .fold(
+            gearmesh::work::WorkEstimate::ZERO,
+            gearmesh::work::WorkEstimate::plus,
+        );
+    let equivalents = work.position_equivalents();
+    if equivalents <= opts.max_positions {
+        return Ok(());
     }
-    Ok(())
+    Err(Failure::input(
+        "--max-positions",
+        &opts.max_positions.to_string(),
+        format!(
+            "this run would solve {} positions of up to {} contacts each ({} variant(s){}), {}: the work of {equivalents} spur positions; reduce sweep.positions_per_cycle, sweep.cycles, sweep.span, model.slices, the study values or tolerance.samples, or raise the limit with --max-positions {equivalents}",
+            work.positions,
+            work.contacts_per_position,
+            loaded.variants.len(),
+            if loaded.variants.iter().any(|v| v.analysis.tolerance().is_some()) {
+                ", tolerance samples included"
+            } else {
+                ""
+            },
+            work.describe(opts.components)
+        ),
+    ))
 }
 
 /// Refuses a `[study]` combined with a `[tolerance]` or a `[dynamics]` table.
