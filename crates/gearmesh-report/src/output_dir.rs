@@ -709,7 +709,14 @@ impl Staging {
         staging.lock = Some(LockFile::acquire(&lock_path(target), target, &owner)?);
         staging.notes = recover_interrupted_replace(target, &parent, &name);
         // Under the lock: what is there now is what the commit will compare against.
-        staging.existing = classify_for(target, flag)?;
+        staging.existing = classify_for(target, flag).map_err(|e| match e {
+            // What the recovery did is said even when the target is then refused (an earlier
+            // result restored with a user's file in it).
+            OutputError::Refused(m) if !staging.notes.is_empty() => {
+                OutputError::Refused(format!("{}; {m}", staging.notes.join("; ")))
+            }
+            e => e,
+        })?;
         remove_stale_partials(&parent, &name, &owner);
         let dir = parent.join(format!(".{name}.partial-{}-{}", owner.pid, staging.id));
         std::fs::create_dir(&dir).map_err(|e| io(e, format!("cannot create {}", dir.display())))?;
@@ -1237,10 +1244,13 @@ mod tests {
         result(&fresh, "old");
         std::fs::write(fresh.join("notes.txt"), "mine").unwrap();
         leave(&fresh, &tmp.path().join(".out.old-3-1"));
-        // The target is missing: the old folder goes back as it was, the note with it.
-        let s = Staging::new(&out, "test").unwrap();
-        assert!(s.notes()[0].contains("restored"), "{:?}", s.notes());
-        drop(s);
+        // The target is missing: the old folder goes back as it was, the note with it; then,
+        // holding a user's file, it is refused as any such folder is, the restore named.
+        let Err(OutputError::Refused(m)) = Staging::new(&out, "test") else {
+            panic!("not refused")
+        };
+        assert!(m.starts_with("restored the earlier result"), "{m}");
+        assert!(m.contains("notes.txt is not listed"), "{m}");
         assert_eq!(
             listing(&out),
             [MANIFEST, "a.csv", "notes.txt", "summary.json"]

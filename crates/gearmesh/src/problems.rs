@@ -214,9 +214,9 @@ pub fn shown(v: f64) -> String {
     }
     let scientific = format!("{v:.9e}");
     let rounded: f64 = scientific.parse().unwrap_or(v);
-    // Plain digits between 1e-6 and 1e15; beyond, the exponent form (1e308 is not written as
+    // Plain digits between 1e-12 and 1e15; beyond, the exponent form (1e308 is not written as
     // 309 digits, and f64::MAX, whose rounding to 10 digits overflows, not as "inf").
-    if rounded.is_finite() && (1e-6..1e15).contains(&rounded.abs()) {
+    if rounded.is_finite() && (1e-12..1e15).contains(&rounded.abs()) {
         return format!("{rounded}");
     }
     let (mantissa, exponent) = scientific.split_once('e').unwrap_or((&scientific, "0"));

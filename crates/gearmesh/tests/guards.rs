@@ -62,24 +62,25 @@ fn the_reported_impossible_designs_are_refused() {
     // Without coupling, hf = 16.5 is still far outside the fillet fit (1.4 ≤ hf ≤ 7): Sainsot
     // extrapolated gives 0.197 × ISO, below the bound. A bore within the fillet fit (20 mm,
     // hf = 4.9) but with θf = 0.012 outside the coupling fit (0.04–0.08): the extrapolated gear
-    // coupling is negative (−2.9e-9 m/N: it would stiffen the mesh), refused since issue 22
-    // (formerly accepted, 2× ISO's stiffness); without coupling it runs with positive, finite
-    // stiffness.
+    // coupling is negative (−2.9e-9 m/N, formerly used: 2× ISO's stiffness); since issue 22 it
+    // is taken as zero there, and the pair runs with positive, finite stiffness either way.
     let e = refused(&text.replace("coupling = true", "coupling = false"));
     assert!(problem(&e, "pair").message.contains("0.197 ×"), "{e}");
     let bore20 = text.replace(
         "[gear]\nteeth = 200\nbore_radius_mm = 6.0",
         "[gear]\nteeth = 200\nbore_radius_mm = 20.0",
     );
-    let e = refused(&bore20);
-    let p = problem(&e, "model.coupling");
-    assert!(
-        p.message
-            .contains("gear body coupling -2.9067e-9 m/N is negative"),
-        "{}",
-        p.message
-    );
+    // Where the extrapolated fit turns negative it is taken as zero (stiffness::coupling), so
+    // the pair runs, no stiffer than without coupling.
+    let with = Analysis::from_toml(&bore20).unwrap().run().unwrap();
     let ok = bore20.replace("coupling = true", "coupling = false");
+    let without = Analysis::from_toml(&ok).unwrap().run().unwrap();
+    assert!(
+        with.summary.k_mesh_mean_n_per_m <= without.summary.k_mesh_mean_n_per_m,
+        "{} > {}",
+        with.summary.k_mesh_mean_n_per_m,
+        without.summary.k_mesh_mean_n_per_m
+    );
     let a = Analysis::from_toml(&ok).unwrap();
     let r = a.run().unwrap();
     assert!(r

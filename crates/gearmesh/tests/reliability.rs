@@ -75,39 +75,46 @@ fn an_input_larger_than_the_limit_is_refused_before_parsing() {
 }
 
 #[test]
-fn a_negative_body_coupling_is_refused() {
+fn an_extrapolated_body_coupling_never_stiffens_the_mesh() {
     // z = 200, sainsot2004, coupling on, bore 0.4–0.65 R_f: the Xie coupling fit extrapolated
     // to a negative gear coupling (−5.4e-9 m/N reported) whose compliance matrix is still
-    // positive definite; it made the mesh 2× stiffer than ISO. Coupling can only soften.
+    // positive definite; it made the mesh 2× stiffer than ISO. Coupling can only soften: the
+    // negative part is taken as zero, so K_mean with coupling ≤ K_mean without it.
     for bore_mm in [40.0, 50.0, 60.0] {
         let text = BASE.replacen(
             "[gear]\nteeth = 40\nbore_radius_mm = 6.0",
             &format!("[gear]\nteeth = 200\nbore_radius_mm = {bore_mm}"),
             1,
-        ) + "[model]\nfillet = \"sainsot2004\"\ncoupling = true\n";
-        match Analysis::from_toml(&text) {
-            Err(e) => {
-                let p = e
-                    .problems
-                    .iter()
-                    .find(|p| p.key == "model.coupling" || p.key == "pair");
-                assert!(p.is_some(), "bore {bore_mm}: {e}");
-            }
+        ) + "[model]\nfillet = \"sainsot2004\"\ncoupling = true\n[sweep]\npositions_per_cycle = 60\n";
+        let k_mean = |t: &str| match Analysis::from_toml(t) {
             Ok(a) => {
-                // Accepted only when every coupling along the path is ≥ 0.
                 let p = a.prepare();
                 let pair = p.pair();
-                let s = 0.5 * (pair.s_a + pair.s_e - pair.base_pitch);
-                let c = p.adjacent_coupling(s, s + pair.base_pitch);
-                for v in [
-                    c.pinion_at_earlier,
-                    c.pinion_at_later,
-                    c.gear_at_earlier,
-                    c.gear_at_later,
-                ] {
-                    assert!(v >= 0.0, "bore {bore_mm}: coupling {v}");
+                for i in 0..=20 {
+                    let s =
+                        pair.s_a + (pair.s_e - pair.base_pitch - pair.s_a) * f64::from(i) / 20.0;
+                    let c = p.adjacent_coupling(s, s + pair.base_pitch);
+                    for v in [
+                        c.pinion_at_earlier,
+                        c.pinion_at_later,
+                        c.gear_at_earlier,
+                        c.gear_at_later,
+                    ] {
+                        assert!(v >= 0.0, "bore {bore_mm}: coupling {v} at s = {s}");
+                    }
                 }
+                Some(a.run().unwrap().summary.k_mesh_mean_n_per_m)
             }
+            Err(e) => {
+                // Refused by another guard (the stiffness bound): never a negative coupling.
+                assert!(!e.to_string().contains("negative"), "bore {bore_mm}: {e}");
+                None
+            }
+        };
+        let with = k_mean(&text);
+        let without = k_mean(&text.replace("coupling = true", "coupling = false"));
+        if let (Some(w), Some(wo)) = (with, without) {
+            assert!(w <= wo * (1.0 + 1e-12), "bore {bore_mm}: {w} > {wo}");
         }
     }
 }

@@ -145,16 +145,27 @@ pub(super) fn validate_spalls(
         );
         // A pit at most as deep as the largest deviation of the flank (half a module, the
         // deviation rule of validation::guards): deeper it is no longer a flank of the tooth.
-        let depth_bound_um = (crate::validation::guards::MAX_DEVIATION_MODULE * pair.module * 1e6)
-            .min(const { crate::keys::range("{gear}.spall.depth_um") }.hi());
+        let depth_bound_um = crate::validation::guards::MAX_DEVIATION_MODULE * pair.module * 1e6;
         let depth = match sp.depth_um {
             None => None,
-            Some(d) => c.number(
-                &key("depth_um"),
-                d,
-                Range::left_open(0.0, depth_bound_um),
-                &format!("µm (at most half the module, {depth_bound_um:.1} µm: deeper is no longer a pit in the flank)"),
-            ),
+            Some(d) => c
+                .number(
+                    &key("depth_um"),
+                    d,
+                    const { crate::keys::range("{gear}.spall.depth_um") },
+                    "µm",
+                )
+                .filter(|&d| {
+                    let ok = d <= depth_bound_um;
+                    if !ok {
+                        c.push(
+                            key("depth_um"),
+                            crate::problems::shown(d),
+                            format!("must be at most half the module, {depth_bound_um:.1} µm: deeper is no longer a pit in the flank (the deviation rule, docs/model.md §20)"),
+                        );
+                    }
+                    ok
+                }),
         };
         if let Some(wd) = width {
             let full = wd >= w_mm;

@@ -126,6 +126,12 @@ pub fn eq9_displacement_at_1(
 ///
 /// `xie_tooth1_is_later` is true when Xie's tooth 1 is the tooth of pair k+1 (pinion with
 /// `opposite`, gear with `loaded_flank`).
+///
+/// Outside the fitted range (`c.in_fitted_range` false) a displacement the extrapolated fit
+/// gives below zero is taken as zero: a load on one tooth moves its neighbour's load point the
+/// same way through the body, so coupling can only soften the mesh, and zero (no coupling) is
+/// the physical bound the fit has crossed (docs/model.md §20; the reported z = 200 gear gave
+/// −2.9e-9 m/N and a mesh 2× stiffer than ISO). Inside the range the fit is used as published.
 pub fn adjacent_pair_coupling(
     c: &CouplingCoefficients,
     earlier: ToothLoad,
@@ -135,7 +141,7 @@ pub fn adjacent_pair_coupling(
     e: f64,
     w: f64,
 ) -> (f64, f64) {
-    if xie_tooth1_is_later {
+    let (at_earlier, at_later) = if xie_tooth1_is_later {
         // tooth 1 = later, tooth 2 = earlier: Eq. 8 is the displacement at the earlier tooth.
         let at_earlier = eq8_displacement_at_2(&c.eq8, later, earlier, s_f, e, w);
         let at_later = eq9_displacement_at_1(&c.eq9, later, earlier, s_f, e, w);
@@ -144,5 +150,10 @@ pub fn adjacent_pair_coupling(
         let at_later = eq8_displacement_at_2(&c.eq8, earlier, later, s_f, e, w);
         let at_earlier = eq9_displacement_at_1(&c.eq9, earlier, later, s_f, e, w);
         (at_earlier, at_later)
+    };
+    if c.in_fitted_range {
+        (at_earlier, at_later)
+    } else {
+        (at_earlier.max(0.0), at_later.max(0.0))
     }
 }

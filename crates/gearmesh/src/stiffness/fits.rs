@@ -206,7 +206,7 @@ pub fn fit_range_warning(
         );
     } else if coupling {
         message.push_str(
-            "; no other coupling fit is available (model.coupling = false leaves coupling out)",
+            "; where the extrapolated fit would turn negative it is taken as zero (coupling through the body can only soften the mesh); no other coupling fit is available (model.coupling = false leaves coupling out)",
         );
     }
     crate::problems::Warning {
