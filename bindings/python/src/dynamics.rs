@@ -2,9 +2,9 @@
 //! run's own excitation, as `gearmesh run` with a `[dynamics]` table computes it, returned as
 //! numpy arrays (one entry per speed, and the time history of one speed).
 
-use gearmesh::dynamics::iso::IsoDynamic;
 use gearmesh::dynamics::spec::Speeds;
-use gearmesh::dynamics::{self, DynamicsSpec, Excitation, Start};
+use gearmesh::dynamics::{self, DynamicsSpec, Start};
+use gearmesh_report::dynamics_out::{self, ExcitationSamples};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -124,29 +124,30 @@ fn run(
     };
     let analysis = config::analysis(&spec)?;
     let cfg = dspec.resolve(&analysis)?;
-    let (ex, modal, iso) = py.detach(|| -> BindResult<_> {
-        let run = analysis.run()?;
-        let ex = Excitation::from_run(analysis.pair(), analysis.force(), &run)
-            .map_err(|e| BindError::Internal(e.to_string()))?;
-        let slow = dynamics::check_speeds(
-            &ex,
-            &cfg.model,
-            &cfg.settings,
-            &cfg.speeds_rpm,
-            cfg.is_sweep,
-        );
-        if !slow.is_empty() {
-            return Err(gearmesh::InputError { problems: slow }.into());
-        }
-        let modal = dynamics::modal(&ex, &cfg.model);
-        let iso = IsoDynamic::new(
-            analysis.pair(),
-            analysis.torque(),
-            modal.equivalent_mass_kg,
-            cfg.iso,
-        );
-        Ok((ex, modal, iso))
+    // The run's excitation (one sweep through the driver) and the model, as `gearmesh run`
+    // prepares them (gearmesh_report::dynamics_out::prepare).
+    let prepared = py.detach(|| -> BindResult<_> {
+        let mut samples = ExcitationSamples::new(&analysis);
+        analysis
+            .driver()
+            .parallel(true)
+            .run(&mut |p: &gearmesh::SweepPoint| samples.push(p))?;
+        dynamics_out::prepare(&analysis, cfg, samples).map_err(|e| match e {
+            gearmesh_report::Failure::Input(e) => BindError::Input(e),
+            e => BindError::Internal(
+                format!("{e}")
+                    .trim_start_matches("error: ")
+                    .trim_end()
+                    .to_string(),
+            ),
+        })
     })?;
+    let dynamics_out::Prepared {
+        config: cfg,
+        excitation: ex,
+        modal,
+        iso,
+    } = prepared;
     // The speeds in chunks without the GIL; between chunks Ctrl-C raises KeyboardInterrupt.
     let mut results: Vec<dynamics::SpeedResult> = Vec::with_capacity(cfg.speeds_rpm.len());
     let mut state: Option<dynamics::State> = None;

@@ -81,15 +81,28 @@ impl ExcitationSamples {
     }
 }
 
-/// Solves the dynamic model of `a` driven by `excitation` (the run's own positions): the
-/// modal analysis, ISO 6336-1 method B and every speed; speeds below the excitation's resolution
-/// are invalid input (all of them at once).
-pub fn solve(
+/// A dynamic model ready to solve its speeds: the validated configuration, the excitation, the
+/// modal analysis and ISO 6336-1 method B.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The validated configuration.
+    pub config: DynamicsConfig,
+    /// The run's excitation.
+    pub excitation: Excitation,
+    /// Natural frequencies and resonance speeds.
+    pub modal: Modal,
+    /// ISO 6336-1 method B.
+    pub iso: IsoDynamic,
+}
+
+/// The model of `a` under `config`, driven by `excitation` (the run's own positions): speeds
+/// below the excitation's resolution are invalid input (all of them at once). Shared by the CLI
+/// and the Python `gearmesh.dynamics`.
+pub fn prepare(
     a: &gearmesh::Analysis,
-    spec: &DynamicsSpec,
+    config: DynamicsConfig,
     excitation: ExcitationSamples,
-) -> Result<DynamicsRun, Failure> {
-    let config = spec.resolve(a)?;
+) -> Result<Prepared, Failure> {
     let ex = excitation.excitation(a).map_err(anyhow::Error::from)?;
     let slow = dynamics::check_speeds(
         &ex,
@@ -103,16 +116,17 @@ pub fn solve(
     }
     let modal = dynamics::modal(&ex, &config.model);
     let iso = IsoDynamic::new(a.pair(), a.torque(), modal.equivalent_mass_kg, config.iso);
-    let results = dynamics::sweep(
-        &ex,
-        &config.model,
-        &config.settings,
-        &config.speeds_rpm,
-        config.start,
-        Some(config.history_index),
-    )
-    .map_err(anyhow::Error::from)?;
-    let warnings = results
+    Ok(Prepared {
+        config,
+        excitation: ex,
+        modal,
+        iso,
+    })
+}
+
+/// The warning of every speed that did not reach the steady state.
+pub fn steady_warnings(config: &DynamicsConfig, results: &[SpeedResult]) -> Vec<String> {
+    results
         .iter()
         .filter(|r| !r.steady)
         .map(|r| {
@@ -122,11 +136,31 @@ pub fn solve(
                 num(config.settings.max_settling_revolutions)
             )
         })
-        .collect();
+        .collect()
+}
+
+/// Solves the dynamic model of `a` ([`prepare`]) at every speed of `spec`.
+pub fn solve(
+    a: &gearmesh::Analysis,
+    spec: &DynamicsSpec,
+    excitation: ExcitationSamples,
+) -> Result<DynamicsRun, Failure> {
+    let p = prepare(a, spec.resolve(a)?, excitation)?;
+    let c = &p.config;
+    let results = dynamics::sweep(
+        &p.excitation,
+        &c.model,
+        &c.settings,
+        &c.speeds_rpm,
+        c.start,
+        Some(c.history_index),
+    )
+    .map_err(anyhow::Error::from)?;
+    let warnings = steady_warnings(c, &results);
     Ok(DynamicsRun {
-        config,
-        modal,
-        iso,
+        config: p.config,
+        modal: p.modal,
+        iso: p.iso,
         results,
         warnings,
     })
