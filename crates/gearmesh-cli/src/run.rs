@@ -76,7 +76,7 @@ fn print_result_json(args: &RunArgs, out: &mut dyn Write) -> Result<(), Failure>
 }
 
 /// `gearmesh run`: the report's run, then the notes, warnings and summary on the terminal
-/// (nothing but the notes with `--quiet`).
+/// (nothing but the notes, and result.json for `--format json`, with `--quiet`).
 pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
     let loaded = config::load(args.config.as_deref())?;
     let opts = args.options();
@@ -85,6 +85,11 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
         eprintln!("warning: {n}");
     }
     if args.quiet {
+        // The requested output is printed with --quiet too (it silences only the progress bar,
+        // the summary line and the warnings).
+        if args.format == Format::Json {
+            print_result_json(args, out)?;
+        }
         return Ok(outcome);
     }
     for w in outcome.warnings() {

@@ -414,7 +414,15 @@ fn solve_study(
         staging,
         "study",
         opts.format.tables(),
-        export::StudyTable { pair_columns: cols },
+        export::StudyTable {
+            pair_columns: cols,
+            numeric_values: loaded.variants.iter().all(|v| {
+                matches!(
+                    v.value,
+                    Some(toml::Value::Integer(_) | toml::Value::Float(_))
+                )
+            }),
+        },
     )?;
     let mut results = Vec::new();
     for v in &loaded.variants {
