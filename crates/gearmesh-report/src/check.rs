@@ -69,7 +69,18 @@ pub fn report_text(loaded: &Loaded) -> String {
     s
 }
 
+/// One variant of the text report: the gear table, the path of contact, the contact ratio
+/// and the face, the model options, the load and sweep, ISO 6336-1 and the warnings.
 fn variant_text(s: &mut String, v: &Variant) {
+    gear_table(s, v);
+    path_text(s, v);
+    contact_text(s, v);
+    model_text(s, v);
+    load_text(s, v);
+}
+
+/// The table of both gears' geometry.
+fn gear_table(s: &mut String, v: &Variant) {
     let a = &v.analysis;
     let p = a.pair();
     let mm = |x: f64| format!("{:.4}", x * 1e3);
@@ -107,6 +118,14 @@ fn variant_text(s: &mut String, v: &Variant) {
         }
         .to_string()
     });
+}
+
+/// The centre distance, the line of action and (internal gears) the ring.
+fn path_text(s: &mut String, v: &Variant) {
+    let a = &v.analysis;
+    let p = a.pair();
+    let mm = |x: f64| format!("{:.4}", x * 1e3);
+    let internal = p.is_internal();
     let _ = writeln!(
         s,
         "  centre distance a = {} mm, working pressure angle α_w = {:.4}°, face width W = {} mm",
@@ -133,6 +152,13 @@ fn variant_text(s: &mut String, v: &Variant) {
             "  internal gear (ring, docs/model.md §24): a = (R_bg − R_bp)/cos α_w, N2 at s = −N1N2; {margin}"
         );
     }
+}
+
+/// The contact ratio and the face (helix, slices).
+fn contact_text(s: &mut String, v: &Variant) {
+    let a = &v.analysis;
+    let p = a.pair();
+    let mm = |x: f64| format!("{:.4}", x * 1e3);
     let eps = p.contact_ratio;
     let frac = eps - eps.floor();
     let n = eps.floor() as u32;
@@ -172,7 +198,11 @@ fn variant_text(s: &mut String, v: &Variant) {
             }
         );
     }
-    // The high-fidelity options (docs/model.md §23), when any is on.
+}
+
+/// The high-fidelity options (docs/model.md §23), when any is on.
+fn model_text(s: &mut String, v: &Variant) {
+    let a = &v.analysis;
     let st = a.settings();
     let weber = st.contact == gearmesh::stiffness::hertz::ContactModel::Weber;
     let full = st.tooth_modulus == gearmesh::model::ToothModulus::PlaneStrainFull;
@@ -193,6 +223,12 @@ fn variant_text(s: &mut String, v: &Variant) {
             }
         );
     }
+}
+
+/// The load, the sweep, ISO 6336-1 method B and the warnings.
+fn load_text(s: &mut String, v: &Variant) {
+    let a = &v.analysis;
+    let p = a.pair();
     let _ = writeln!(
         s,
         "  load: T0 = {} N·m on the pinion, F = T0/R_bp = {:.2} N along the line of action",
