@@ -100,11 +100,12 @@ fn speeds_spec(speed_rpm: &Bound<'_, PyAny>) -> BindResult<Speeds> {
         })
 }
 
-fn run(
-    py: Python<'_>,
+/// The input of `config` with `speed_rpm` (when given) in its `[dynamics]` table, which is
+/// supplied with its defaults when the config has none.
+fn spec_with_speeds(
     config: Option<&Bound<'_, PyAny>>,
     speed_rpm: Option<&Bound<'_, PyAny>>,
-) -> BindResult<DynamicsResult> {
+) -> BindResult<gearmesh::InputSpec> {
     let mut spec = config::spec(config::source(config)?)?;
     if let Some(s) = speed_rpm.filter(|s| !s.is_none()) {
         let speeds = speeds_spec(s)?;
@@ -117,22 +118,23 @@ fn run(
         d.speed_rpm = Some(speeds);
         spec.dynamics = Some(d);
     }
-    let Some(dspec) = spec.dynamics.clone() else {
-        return Err(BindError::BadValue(
-            "dynamics: the config has no [dynamics] table; add one or pass speed_rpm=".into(),
-        ));
-    };
-    let analysis = config::analysis(&spec)?;
-    let cfg = dspec.resolve(&analysis)?;
-    // The run's excitation (one sweep through the driver) and the model, as `gearmesh run`
-    // prepares them (gearmesh_report::dynamics_out::prepare).
-    let prepared = py.detach(|| -> BindResult<_> {
-        let mut samples = ExcitationSamples::new(&analysis);
+    Ok(spec)
+}
+
+/// The run's excitation (one sweep through the driver) and the model, as `gearmesh run`
+/// prepares them ([`dynamics_out::prepare`]), without the GIL.
+fn prepare(
+    py: Python<'_>,
+    analysis: &gearmesh::Analysis,
+    cfg: gearmesh::DynamicsConfig,
+) -> BindResult<dynamics_out::Prepared> {
+    py.detach(|| -> BindResult<_> {
+        let mut samples = ExcitationSamples::new(analysis);
         analysis
             .driver()
             .parallel(true)
             .run(&mut |p: &gearmesh::SweepPoint| samples.push(p))?;
-        dynamics_out::prepare(&analysis, cfg, samples).map_err(|e| match e {
+        dynamics_out::prepare(analysis, cfg, samples).map_err(|e| match e {
             gearmesh_report::Failure::Input(e) => BindError::Input(e),
             e => BindError::Internal(
                 format!("{e}")
@@ -141,14 +143,15 @@ fn run(
                     .to_string(),
             ),
         })
-    })?;
-    let dynamics_out::Prepared {
-        config: cfg,
-        excitation: ex,
-        modal,
-        iso,
-    } = prepared;
-    // The speeds in chunks without the GIL; between chunks Ctrl-C raises KeyboardInterrupt.
+    })
+}
+
+/// Every speed, in chunks without the GIL; between chunks Ctrl-C raises KeyboardInterrupt.
+fn solve_speeds(
+    py: Python<'_>,
+    p: &dynamics_out::Prepared,
+) -> BindResult<Vec<dynamics::SpeedResult>> {
+    let (cfg, ex) = (&p.config, &p.excitation);
     let mut results: Vec<dynamics::SpeedResult> = Vec::with_capacity(cfg.speeds_rpm.len());
     let mut state: Option<dynamics::State> = None;
     for (c, speeds) in cfg.speeds_rpm.chunks(SPEEDS_PER_CHUNK).enumerate() {
@@ -161,14 +164,14 @@ fn run(
             let internal = |e: dynamics::DynamicsError| BindError::Internal(e.to_string());
             match cfg.start {
                 Start::Static => {
-                    dynamics::sweep(&ex, &cfg.model, &cfg.settings, speeds, Start::Static, keep)
+                    dynamics::sweep(ex, &cfg.model, &cfg.settings, speeds, Start::Static, keep)
                         .map_err(internal)
                 }
                 Start::Continuation => {
                     let mut out = Vec::with_capacity(speeds.len());
                     for (i, &s) in speeds.iter().enumerate() {
                         let (r, end) = dynamics::simulate(
-                            &ex,
+                            ex,
                             &cfg.model,
                             &cfg.settings,
                             s,
@@ -186,6 +189,29 @@ fn run(
         results.extend(part);
         py.check_signals()?;
     }
+    Ok(results)
+}
+
+fn run(
+    py: Python<'_>,
+    config: Option<&Bound<'_, PyAny>>,
+    speed_rpm: Option<&Bound<'_, PyAny>>,
+) -> BindResult<DynamicsResult> {
+    let spec = spec_with_speeds(config, speed_rpm)?;
+    let Some(dspec) = spec.dynamics.clone() else {
+        return Err(BindError::BadValue(
+            "dynamics: the config has no [dynamics] table; add one or pass speed_rpm=".into(),
+        ));
+    };
+    let analysis = config::analysis(&spec)?;
+    let prepared = prepare(py, &analysis, dspec.resolve(&analysis)?)?;
+    let results = solve_speeds(py, &prepared)?;
+    let dynamics_out::Prepared {
+        config: cfg,
+        modal,
+        iso,
+        ..
+    } = prepared;
     let col =
         |f: &dyn Fn(&dynamics::SpeedResult) -> f64| -> Vec<f64> { results.iter().map(f).collect() };
     let hist = results[cfg.history_index]
