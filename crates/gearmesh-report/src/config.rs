@@ -164,6 +164,21 @@ const ONCE_PER_RUN: [&str; 2] = ["tolerance.", "dynamics."];
 /// Parses and validates the `[study]` table against the known keys.
 pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputProblem>> {
     let mut problems = Vec::new();
+    unknown_study_keys(table, text, &mut problems);
+    let keys = study_keys(table, text, &mut problems);
+    let values = study_values(table, text, &mut problems);
+    match (keys, values) {
+        (Some(keys), Some(values)) if problems.is_empty() => Ok(Study {
+            key: study_name(&keys),
+            keys,
+            values,
+        }),
+        _ => Err(problems),
+    }
+}
+
+/// Every key of the `[study]` table that is not `key`, `keys` or `values`.
+fn unknown_study_keys(table: &toml::Table, text: &str, problems: &mut Vec<InputProblem>) {
     for k in table.keys() {
         if k != "key" && k != "keys" && k != "values" {
             let hint = if gearmesh::keys::edit_distance(k, "values")
@@ -181,8 +196,18 @@ pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputPr
             ));
         }
     }
+}
+
+/// The dotted input key `v` of `study.key` (or an entry of `study.keys`), if it is one a study
+/// can vary.
+fn study_key(
+    name: &str,
+    v: &toml::Value,
+    text: &str,
+    problems: &mut Vec<InputProblem>,
+) -> Option<String> {
     let known = gearmesh::keys::known_keys();
-    let check_key = |name: &str, v: &toml::Value, problems: &mut Vec<InputProblem>| match v {
+    match v {
         toml::Value::String(k) if ONCE_PER_RUN.iter().any(|t| k.starts_with(t)) => {
             problems.push(problem(
                 name,
@@ -235,8 +260,16 @@ pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputPr
             ));
             None
         }
-    };
-    let keys: Option<Vec<String>> = match (table.get("key"), table.get("keys")) {
+    }
+}
+
+/// `study.key` or `study.keys`: the keys the study writes its values into.
+fn study_keys(
+    table: &toml::Table,
+    text: &str,
+    problems: &mut Vec<InputProblem>,
+) -> Option<Vec<String>> {
+    match (table.get("key"), table.get("keys")) {
         (None, None) => {
             problems.push(problem(
                 "study.key",
@@ -255,12 +288,12 @@ pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputPr
             ));
             None
         }
-        (Some(v), None) => check_key("study.key", v, &mut problems).map(|k| vec![k]),
+        (Some(v), None) => study_key("study.key", v, text, problems).map(|k| vec![k]),
         (None, Some(toml::Value::Array(a))) if !a.is_empty() => {
             let ks: Vec<Option<String>> = a
                 .iter()
                 .enumerate()
-                .map(|(i, v)| check_key(&format!("study.keys[{i}]"), v, &mut problems))
+                .map(|(i, v)| study_key(&format!("study.keys[{i}]"), v, text, problems))
                 .collect();
             let ks: Option<Vec<String>> = ks.into_iter().collect();
             match ks {
@@ -285,8 +318,16 @@ pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputPr
             ));
             None
         }
-    };
-    let values = match table.get("values") {
+    }
+}
+
+/// `study.values`: 1 to [`MAX_VARIANTS`] values.
+fn study_values(
+    table: &toml::Table,
+    text: &str,
+    problems: &mut Vec<InputProblem>,
+) -> Option<Vec<toml::Value>> {
+    match table.get("values") {
         None => {
             problems.push(problem(
                 "study.values",
@@ -315,14 +356,6 @@ pub fn parse_study(table: &toml::Table, text: &str) -> Result<Study, Vec<InputPr
             ));
             None
         }
-    };
-    match (keys, values) {
-        (Some(keys), Some(values)) if problems.is_empty() => Ok(Study {
-            key: study_name(&keys),
-            keys,
-            values,
-        }),
-        _ => Err(problems),
     }
 }
 

@@ -1245,6 +1245,83 @@ where
         .max()
         .unwrap_or(1) as f64;
     let x = (0.0, max_order + 0.5 * zp as f64);
+    for (panel, whole) in [(0usize, &upper), (1, &lower)] {
+        spectrum_panel(whole, panel, &spectra, set, x, zp)?;
+    }
+    Ok(())
+}
+
+/// One panel of figure (d): K_mesh (panel 0) or LSTE (panel 1) amplitudes of every variant,
+/// side by side at each mesh harmonic.
+/// The y axis of a panel of figure (d): the scale of its amplitudes, its range, its labels.
+struct SpectrumAxis {
+    scale: f64,
+    y: (f64, f64),
+    y_desc: String,
+    x_desc: &'static str,
+    decimals: usize,
+}
+
+fn spectrum_axis(
+    spectra: &[(
+        Vec<gearmesh::mesh_cycle::OrderAmplitude>,
+        Vec<gearmesh::mesh_cycle::OrderAmplitude>,
+    )],
+    panel: usize,
+) -> SpectrumAxis {
+    let amps: Vec<f64> = spectra
+        .iter()
+        .flat_map(|(k, l)| if panel == 0 { k } else { l }.iter().map(|o| o.amplitude))
+        .collect();
+    let hi = amps.iter().copied().fold(0.0, f64::max);
+    let (scale, e) = if panel == 0 {
+        let e = exponent(hi);
+        (10f64.powi(e), e)
+    } else {
+        (1.0, 0)
+    };
+    let y = (0.0, (hi / scale).max(1e-12) * 1.12);
+    let y_desc = if panel == 0 {
+        format!("K_mesh amplitude A_h (10{} N/m)", superscript(e))
+    } else {
+        "LSTE amplitude A_h (µm)".to_string()
+    };
+    let x_desc = if panel == 0 {
+        ""
+    } else {
+        "Order per pinion revolution h·z_p; A_h single-sided: x = mean + Σ A_h cos(h z_p θ − φ_h)"
+    };
+    let decimals = if y.1 < 0.1 {
+        3
+    } else if y.1 < 1.0 {
+        2
+    } else {
+        1
+    };
+    SpectrumAxis {
+        scale,
+        y,
+        y_desc,
+        x_desc,
+        decimals,
+    }
+}
+
+fn spectrum_panel<DB: DrawingBackend>(
+    whole: &DrawingArea<DB, Shift>,
+    panel: usize,
+    spectra: &[(
+        Vec<gearmesh::mesh_cycle::OrderAmplitude>,
+        Vec<gearmesh::mesh_cycle::OrderAmplitude>,
+    )],
+    set: &FigureSet,
+    x: (f64, f64),
+    zp: u32,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let vs = set.variants;
     let n = vs.len();
     let offset = |i: usize| -> f64 {
         if n == 1 {
@@ -1253,114 +1330,90 @@ where
             (i as f64 / (n - 1) as f64 - 0.5) * 0.5 * zp as f64
         }
     };
-    for (panel, whole) in [(0usize, &upper), (1, &lower)] {
-        let (area, side) = with_legend(whole);
-        let area = &area;
-        let mut entries = Entries::new();
-        let amps: Vec<f64> = spectra
-            .iter()
-            .flat_map(|(k, l)| if panel == 0 { k } else { l }.iter().map(|o| o.amplitude))
-            .collect();
-        let hi = amps.iter().copied().fold(0.0, f64::max);
-        let (scale, e) = if panel == 0 {
-            let e = exponent(hi);
-            (10f64.powi(e), e)
+    let (area, side) = with_legend(whole);
+    let area = &area;
+    let mut entries = Entries::new();
+    let SpectrumAxis {
+        scale,
+        y,
+        y_desc,
+        x_desc,
+        decimals,
+    } = spectrum_axis(spectra, panel);
+    let mut chart = ChartBuilder::on(area)
+        .margin(pu(10))
+        .x_label_area_size(pu(if panel == 0 { 45 } else { 90 }))
+        .y_label_area_size(pu(130))
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
+        .map_err(err)?;
+    let ticks: Vec<f64> = (1..=SPECTRUM_HARMONICS)
+        .map(|h| (h as u32 * zp) as f64)
+        .collect();
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .axis_desc_style((FAMILY, pf(29.0)))
+        .label_style((FAMILY, pf(28.0)))
+        .set_all_tick_mark_size(pu(12))
+        .bold_line_style(GRID)
+        .light_line_style(TRANSPARENT)
+        .axis_style(BLACK.stroke_width(pu(2)))
+        .disable_x_mesh()
+        .x_labels(0)
+        .y_labels(5)
+        .y_label_formatter(&|v| tick(*v, decimals))
+        .draw()
+        .map_err(err)?;
+    // Tick labels at the mesh harmonics h·z_p.
+    chart
+        .draw_series(ticks.iter().map(|&t| {
+            EmptyElement::at((t, y.0))
+                + PathElement::new(vec![(0, 0), (0, px(12))], BLACK.stroke_width(pu(2)))
+                + Text::new(
+                    format!("{}", t as u64),
+                    (px(-8 * (t as u64).to_string().len() as i32), px(16)),
+                    (FAMILY, pf(28.0)).into_font(),
+                )
+        }))
+        .map_err(err)?;
+    for (i, (k, l)) in spectra.iter().enumerate() {
+        let c = colour(i, n);
+        let c = if n == 1 && panel == 1 {
+            RGBColor(0, 114, 178)
         } else {
-            (1.0, 0)
+            c
         };
-        let y = (0.0, (hi / scale).max(1e-12) * 1.12);
-        let y_desc = if panel == 0 {
-            format!("K_mesh amplitude A_h (10{} N/m)", superscript(e))
-        } else {
-            "LSTE amplitude A_h (µm)".to_string()
-        };
-        let x_desc = if panel == 0 {
-            ""
-        } else {
-            "Order per pinion revolution h·z_p; A_h single-sided: x = mean + Σ A_h cos(h z_p θ − φ_h)"
-        };
-        let decimals = if y.1 < 0.1 {
-            3
-        } else if y.1 < 1.0 {
-            2
-        } else {
-            1
-        };
-        let mut chart = ChartBuilder::on(area)
-            .margin(pu(10))
-            .x_label_area_size(pu(if panel == 0 { 45 } else { 90 }))
-            .y_label_area_size(pu(130))
-            .build_cartesian_2d(x.0..x.1, y.0..y.1)
-            .map_err(err)?;
-        let ticks: Vec<f64> = (1..=SPECTRUM_HARMONICS)
-            .map(|h| (h as u32 * zp) as f64)
-            .collect();
+        let orders = if panel == 0 { k } else { l };
+        let dx = offset(i);
         chart
-            .configure_mesh()
-            .x_desc(x_desc)
-            .y_desc(y_desc)
-            .axis_desc_style((FAMILY, pf(29.0)))
-            .label_style((FAMILY, pf(28.0)))
-            .set_all_tick_mark_size(pu(12))
-            .bold_line_style(GRID)
-            .light_line_style(TRANSPARENT)
-            .axis_style(BLACK.stroke_width(pu(2)))
-            .disable_x_mesh()
-            .x_labels(0)
-            .y_labels(5)
-            .y_label_formatter(&|v| tick(*v, decimals))
-            .draw()
-            .map_err(err)?;
-        // Tick labels at the mesh harmonics h·z_p.
-        chart
-            .draw_series(ticks.iter().map(|&t| {
-                EmptyElement::at((t, y.0))
-                    + PathElement::new(vec![(0, 0), (0, px(12))], BLACK.stroke_width(pu(2)))
-                    + Text::new(
-                        format!("{}", t as u64),
-                        (px(-8 * (t as u64).to_string().len() as i32), px(16)),
-                        (FAMILY, pf(28.0)).into_font(),
-                    )
+            .draw_series(orders.iter().map(|o| {
+                let xo = f64::from(o.order) + dx;
+                PathElement::new(vec![(xo, 0.0), (xo, o.amplitude / scale)], line_style(c, 4))
             }))
             .map_err(err)?;
-        for (i, (k, l)) in spectra.iter().enumerate() {
-            let c = colour(i, n);
-            let c = if n == 1 && panel == 1 {
-                RGBColor(0, 114, 178)
+        chart
+            .draw_series(orders.iter().map(|o| {
+                Circle::new(
+                    (f64::from(o.order) + dx, o.amplitude / scale),
+                    pu(7),
+                    c.filled(),
+                )
+            }))
+            .map_err(err)?;
+        if n > 1 && panel == 0 {
+            entries.push((variant_label(set, &vs[i]), Mark::Dot(c)));
+        } else if n == 1 {
+            let label = if panel == 0 {
+                "K_mesh, first cycle"
             } else {
-                c
+                "LSTE, first cycle"
             };
-            let orders = if panel == 0 { k } else { l };
-            let dx = offset(i);
-            chart
-                .draw_series(orders.iter().map(|o| {
-                    let xo = f64::from(o.order) + dx;
-                    PathElement::new(vec![(xo, 0.0), (xo, o.amplitude / scale)], line_style(c, 4))
-                }))
-                .map_err(err)?;
-            chart
-                .draw_series(orders.iter().map(|o| {
-                    Circle::new(
-                        (f64::from(o.order) + dx, o.amplitude / scale),
-                        pu(7),
-                        c.filled(),
-                    )
-                }))
-                .map_err(err)?;
-            if n > 1 && panel == 0 {
-                entries.push((variant_label(set, &vs[i]), Mark::Dot(c)));
-            } else if n == 1 {
-                let label = if panel == 0 {
-                    "K_mesh, first cycle"
-                } else {
-                    "LSTE, first cycle"
-                };
-                entries.push((label.to_string(), Mark::Dot(c)));
-            }
+            entries.push((label.to_string(), Mark::Dot(c)));
         }
-        frame(&mut chart, x, y)?;
-        draw_legend(&side, &entries)?;
     }
+    frame(&mut chart, x, y)?;
+    draw_legend(&side, &entries)?;
     Ok(())
 }
 

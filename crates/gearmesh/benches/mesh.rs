@@ -234,6 +234,24 @@ fn tolerance(c: &mut Criterion) {
         .build()
         .unwrap();
     g.bench_function("one thread", |b| b.iter(|| one.install(study_run)));
+    // The same samples by a plain loop over solve_position (the path before every sample went
+    // through the sweep driver): the driver's cost per sample, summary and warnings included.
+    let mut cached = prepared.clone();
+    cached.cache_grid(360);
+    let one_cycle = gearmesh::Sweep::cycles(360, 1);
+    let plain = |k: usize| {
+        let (dev, _) = study.sample(a.deviations(), k);
+        let dev = gearmesh::PreparedDeviations::new(cached.pair(), &dev);
+        let mut acc = 0.0;
+        for i in 0..one_cycle.len() {
+            let p = gearmesh::mesh_cycle::solve_position(&cached, &dev, a.force(), &one_cycle, i);
+            acc += p.unwrap().result.k_mesh;
+        }
+        acc
+    };
+    g.bench_function("plain position loop, one thread (reference)", |b| {
+        b.iter(|| (0..study.samples()).map(plain).sum::<f64>())
+    });
     g.finish();
 }
 
