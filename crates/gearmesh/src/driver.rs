@@ -356,6 +356,13 @@ impl<'a> SweepDriver<'a> {
         Ok(self.finish())
     }
 
+    /// What the sweep has found so far (a pair never loaded, …): the warnings of
+    /// [`SweepDriver::finish`] without the pair's and the input's, and without computing the
+    /// summary (a Monte Carlo sample needs only these).
+    pub fn findings(&self) -> Vec<Warning> {
+        self.summary.warnings()
+    }
+
     /// The report of the positions solved so far (the whole run once finished).
     pub fn finish(&self) -> RunReport {
         RunReport {

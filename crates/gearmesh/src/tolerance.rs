@@ -744,22 +744,22 @@ fn sample_on(
         l_min: f64::INFINITY,
         l_max: f64::NEG_INFINITY,
     };
-    let report = SweepDriver::over(
+    let mut driver = SweepDriver::over(
         analysis,
         Cow::Borrowed(prepared),
         Cow::Owned(dev),
         analysis.force(),
         one,
-    )
-    .run(&mut stats)?;
+    );
+    driver.advance(usize::MAX, &mut stats)?;
     Ok(SampleResult {
         index: k,
         values,
         lste_pp_um: (stats.l_max - stats.l_min) * 1e6,
         k_mesh_mean_n_per_m: stats.k_sum / one.len() as f64,
         k_mesh_ripple_n_per_m: stats.k_max - stats.k_min,
-        warnings: report
-            .warnings
+        warnings: driver
+            .findings()
             .into_iter()
             .filter(|w| !nominal.contains(w))
             .collect(),
