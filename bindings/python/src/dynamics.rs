@@ -2,9 +2,9 @@
 //! run's own excitation, as `gearmesh run` with a `[dynamics]` table computes it, returned as
 //! numpy arrays (one entry per speed, and the time history of one speed).
 
-use gearmesh::dynamics::iso::IsoDynamic;
 use gearmesh::dynamics::spec::Speeds;
-use gearmesh::dynamics::{self, DynamicsSpec, Excitation, Start};
+use gearmesh::dynamics::{self, DynamicsSpec, Start};
+use gearmesh_report::dynamics_out::{self, ExcitationSamples};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -100,11 +100,12 @@ fn speeds_spec(speed_rpm: &Bound<'_, PyAny>) -> BindResult<Speeds> {
         })
 }
 
-fn run(
-    py: Python<'_>,
+/// The input of `config` with `speed_rpm` (when given) in its `[dynamics]` table, which is
+/// supplied with its defaults when the config has none.
+fn spec_with_speeds(
     config: Option<&Bound<'_, PyAny>>,
     speed_rpm: Option<&Bound<'_, PyAny>>,
-) -> BindResult<DynamicsResult> {
+) -> BindResult<gearmesh::InputSpec> {
     let mut spec = config::spec(config::source(config)?)?;
     if let Some(s) = speed_rpm.filter(|s| !s.is_none()) {
         let speeds = speeds_spec(s)?;
@@ -117,37 +118,40 @@ fn run(
         d.speed_rpm = Some(speeds);
         spec.dynamics = Some(d);
     }
-    let Some(dspec) = spec.dynamics.clone() else {
-        return Err(BindError::BadValue(
-            "dynamics: the config has no [dynamics] table; add one or pass speed_rpm=".into(),
-        ));
-    };
-    let analysis = config::analysis(&spec)?;
-    let cfg = dspec.resolve(&analysis)?;
-    let (ex, modal, iso) = py.detach(|| -> BindResult<_> {
-        let run = analysis.run()?;
-        let ex = Excitation::from_run(analysis.pair(), analysis.force(), &run)
-            .map_err(|e| BindError::Internal(e.to_string()))?;
-        let slow = dynamics::check_speeds(
-            &ex,
-            &cfg.model,
-            &cfg.settings,
-            &cfg.speeds_rpm,
-            cfg.is_sweep,
-        );
-        if !slow.is_empty() {
-            return Err(gearmesh::InputError { problems: slow }.into());
-        }
-        let modal = dynamics::modal(&ex, &cfg.model);
-        let iso = IsoDynamic::new(
-            analysis.pair(),
-            analysis.torque(),
-            modal.equivalent_mass_kg,
-            cfg.iso,
-        );
-        Ok((ex, modal, iso))
-    })?;
-    // The speeds in chunks without the GIL; between chunks Ctrl-C raises KeyboardInterrupt.
+    Ok(spec)
+}
+
+/// The run's excitation (one sweep through the driver) and the model, as `gearmesh run`
+/// prepares them ([`dynamics_out::prepare`]), without the GIL.
+fn prepare(
+    py: Python<'_>,
+    analysis: &gearmesh::Analysis,
+    cfg: gearmesh::DynamicsConfig,
+) -> BindResult<dynamics_out::Prepared> {
+    py.detach(|| -> BindResult<_> {
+        let mut samples = ExcitationSamples::new(analysis);
+        analysis
+            .driver()
+            .parallel(true)
+            .run(&mut |p: &gearmesh::SweepPoint| samples.push(p))?;
+        dynamics_out::prepare(analysis, cfg, samples).map_err(|e| match e {
+            gearmesh_report::Failure::Input(e) => BindError::Input(e),
+            e => BindError::Internal(
+                format!("{e}")
+                    .trim_start_matches("error: ")
+                    .trim_end()
+                    .to_string(),
+            ),
+        })
+    })
+}
+
+/// Every speed, in chunks without the GIL; between chunks Ctrl-C raises KeyboardInterrupt.
+fn solve_speeds(
+    py: Python<'_>,
+    p: &dynamics_out::Prepared,
+) -> BindResult<Vec<dynamics::SpeedResult>> {
+    let (cfg, ex) = (&p.config, &p.excitation);
     let mut results: Vec<dynamics::SpeedResult> = Vec::with_capacity(cfg.speeds_rpm.len());
     let mut state: Option<dynamics::State> = None;
     for (c, speeds) in cfg.speeds_rpm.chunks(SPEEDS_PER_CHUNK).enumerate() {
@@ -160,14 +164,14 @@ fn run(
             let internal = |e: dynamics::DynamicsError| BindError::Internal(e.to_string());
             match cfg.start {
                 Start::Static => {
-                    dynamics::sweep(&ex, &cfg.model, &cfg.settings, speeds, Start::Static, keep)
+                    dynamics::sweep(ex, &cfg.model, &cfg.settings, speeds, Start::Static, keep)
                         .map_err(internal)
                 }
                 Start::Continuation => {
                     let mut out = Vec::with_capacity(speeds.len());
                     for (i, &s) in speeds.iter().enumerate() {
                         let (r, end) = dynamics::simulate(
-                            &ex,
+                            ex,
                             &cfg.model,
                             &cfg.settings,
                             s,
@@ -185,6 +189,29 @@ fn run(
         results.extend(part);
         py.check_signals()?;
     }
+    Ok(results)
+}
+
+fn run(
+    py: Python<'_>,
+    config: Option<&Bound<'_, PyAny>>,
+    speed_rpm: Option<&Bound<'_, PyAny>>,
+) -> BindResult<DynamicsResult> {
+    let spec = spec_with_speeds(config, speed_rpm)?;
+    let Some(dspec) = spec.dynamics.clone() else {
+        return Err(BindError::BadValue(
+            "dynamics: the config has no [dynamics] table; add one or pass speed_rpm=".into(),
+        ));
+    };
+    let analysis = config::analysis(&spec)?;
+    let prepared = prepare(py, &analysis, dspec.resolve(&analysis)?)?;
+    let results = solve_speeds(py, &prepared)?;
+    let dynamics_out::Prepared {
+        config: cfg,
+        modal,
+        iso,
+        ..
+    } = prepared;
     let col =
         |f: &dyn Fn(&dynamics::SpeedResult) -> f64| -> Vec<f64> { results.iter().map(f).collect() };
     let hist = results[cfg.history_index]
