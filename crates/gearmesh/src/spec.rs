@@ -21,6 +21,7 @@ use crate::stiffness::hertz::ContactModel;
 
 mod fault_checks;
 mod helical_checks;
+mod rounding;
 mod tooth_form_checks;
 pub use fault_checks::{BrokenToothSpec, CrackSpec, OneOrMany, SpallSpec};
 pub use helical_checks::{EndReliefSpec, LeadCrowningSpec, MisalignmentSpec, DEFAULT_SLICES};
@@ -1028,7 +1029,10 @@ impl InputSpec {
                         );
                     }
                 }
-                let mut pair = GearPair::new(m, pa, w * 1e-3, p, g, a);
+                let cos_beta = beta.map_or(1.0, f64::cos);
+                let (a_used, rounded) = rounding::settle(a, &p, &g, m, pa, cos_beta);
+                let mut pair = GearPair::new(m, pa, w * 1e-3, p, g, a_used);
+                pair.rounded_center_distance = rounded;
                 if let (Some(b), (Some(mn), Some(an))) = (beta, normal) {
                     if b != 0.0 {
                         pair = pair.with_helix(crate::geometry::Helix::new(b, mn, an, w * 1e-3));

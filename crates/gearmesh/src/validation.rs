@@ -104,6 +104,19 @@ pub fn normal_backlash(pair: &GearPair) -> f64 {
     aw.cos() * (pitch - thickness(&pair.pinion) - thickness(&pair.gear))
 }
 
+/// The rounding allowance δ of `crate::spec::rounding` for a built pair (0 without a working
+/// pressure angle).
+fn rounding_allowance_of(pair: &GearPair) -> f64 {
+    crate::geometry::rounding::rounding_allowance(
+        &pair.pinion,
+        &pair.gear,
+        pair.module,
+        pair.pressure_angle,
+        pair.helix.helix_angle.cos(),
+    )
+    .unwrap_or(0.0)
+}
+
 fn problem(key: String, value: impl std::fmt::Display, message: String) -> InputProblem {
     InputProblem {
         key,
@@ -207,9 +220,10 @@ pub(crate) fn check_mesh(
                     "pair.center_distance_mm".into(),
                     a * 1e3,
                     format!(
-                        "is {side} than the zero-backlash centre distance a0 = {:.6} mm for these teeth and shifts: negative backlash (j_n = {:.3} µm), the teeth would overlap; use {use_a}",
+                        "is {side} than the zero-backlash centre distance a0 = {:.6} mm for these teeth and shifts: negative backlash (j_n = {:.3} µm), the teeth would overlap, by more than the {:.3} µm that rounding the shifts to 3 decimals and a to 1 µm explains (docs/model.md §2.1); use {use_a}",
                         a0 * 1e3,
-                        normal_backlash(pair) * 1e6
+                        normal_backlash(pair) * 1e6,
+                        rounding_allowance_of(pair) * 1e6
                     ),
                 ));
             }
@@ -347,6 +361,18 @@ pub fn input_warnings(pair: &GearPair, deviations: &Deviations) -> Vec<Warning> 
                 ),
             });
         }
+    }
+    if let Some(given) = pair.rounded_center_distance {
+        w.push(Warning {
+            code: "backlash_rounding",
+            message: format!(
+                "centre distance {:.6} mm is {:.3} µm inside the zero-backlash distance {:.6} mm, within the {:.3} µm that rounding the shifts to 3 decimals and a to 1 µm explains (docs/model.md §2.1): the teeth are taken as just touching, a = a0",
+                given * 1e3,
+                (given - pair.center_distance).abs() * 1e6,
+                pair.center_distance * 1e3,
+                rounding_allowance_of(pair) * 1e6
+            ),
+        });
     }
     if let Some(r) = &deviations.pinion_relief {
         let start = pinion_relief_start(pair, r);

@@ -5,6 +5,7 @@
 pub mod extended;
 pub mod helical;
 mod involute;
+pub mod rounding;
 mod report;
 mod tooth_form;
 
@@ -347,6 +348,10 @@ pub struct GearPair {
     pub base_pitch: f64,
     /// Transverse contact ratio ε = (s_E − s_A)/p_b.
     pub contact_ratio: f64,
+    /// A given centre distance short of the zero-backlash distance a0 by no more than the
+    /// rounding of the inputs explains (m): the pair is built at a0, the teeth just touching
+    /// (docs/model.md §2.1; `spec::rounding`). `None` otherwise.
+    pub rounded_center_distance: Option<f64>,
     /// The helix ([`Helix::spur`] for a spur pair). For a helical pair `module` and
     /// `pressure_angle` are the transverse m_t and α_t and the gears are transverse sections
     /// (docs/model.md §22.1).
@@ -399,6 +404,7 @@ impl GearPair {
             s_e,
             base_pitch,
             contact_ratio,
+            rounded_center_distance: None,
             helix: Helix::spur(),
         }
     }
