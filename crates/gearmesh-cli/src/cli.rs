@@ -42,6 +42,9 @@ pub enum Command {
     Check(CheckArgs),
     /// Print a complete commented input file (every key, its default and unit) that runs unchanged.
     Example,
+    /// Import the cylindrical stages of a REXS gear unit (.rexs XML or .rexsj JSON) as one
+    /// commented input file per stage (docs/rexs.md).
+    Import(crate::import::ImportArgs),
     /// Print the Markdown reference of the input keys and output columns.
     Reference,
     /// Print a shell completion script (e.g. `gearmesh completions bash > /etc/bash_completion.d/gearmesh`).

@@ -16,6 +16,7 @@ pub mod example;
 pub mod export;
 pub mod faults_out;
 pub mod fourier;
+pub mod import;
 pub mod outline;
 pub mod output_dir;
 pub mod plots;

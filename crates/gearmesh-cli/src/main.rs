@@ -16,6 +16,7 @@ fn dispatch(cli: &Cli) -> Result<(), Failure> {
         Command::Run(args) => gearmesh_cli::cli::run(args, &mut out).map(|_| ()),
         Command::Check(args) => gearmesh_cli::check::run(args, &mut out),
         Command::Example => Ok(print(&mut out, &gearmesh_cli::example::example_toml())?),
+        Command::Import(args) => gearmesh_cli::import::run(args, &mut out),
         Command::Reference => Ok(print(
             &mut out,
             &format!(

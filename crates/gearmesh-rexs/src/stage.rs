@@ -227,7 +227,8 @@ fn check_version(version: &str, notes: &mut Vec<Note>) -> Result<(), RexsError> 
 /// Lists every component that is not part of an imported stage, by type.
 fn list_skipped(doc: &Document, used: &[u64], notes: &mut Vec<Note>) {
     let mut by_type: BTreeMap<&str, Vec<u64>> = BTreeMap::new();
-    for c in doc.components.values() {
+    let noted: Vec<u64> = notes.iter().filter_map(|n| n.component).collect();
+    for c in doc.components.values().filter(|c| !noted.contains(&c.id)) {
         let meshed = READ_TYPES.contains(&c.kind.as_str());
         if !meshed || (c.kind.ends_with("_gear") && !used.contains(&c.id)) {
             by_type.entry(c.kind.as_str()).or_default().push(c.id);

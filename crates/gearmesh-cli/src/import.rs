@@ -1,0 +1,157 @@
+//! `gearmesh import UNIT.rexs -o DIR`: one commented gearmesh input per cylindrical stage of a
+//! REXS file (the mapping is `gearmesh-rexs`, docs/rexs.md), written into `DIR` by the rules of
+//! the output folder (docs/input.md §5, [`crate::output_dir`]). Every generated input is
+//! validated by the engine before anything is written: a file that cannot be imported, or a
+//! stage gearmesh cannot model, exits 2 and writes nothing.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use gearmesh::Analysis;
+use gearmesh_rexs::toml_out::{stage_file_name, stage_toml};
+
+use crate::output_dir::Staging;
+use crate::Failure;
+
+/// The command named in the manifest and lock of an import folder.
+const COMMAND: &str = "gearmesh import";
+
+/// The file listing every note of the import (defaults, placeholders, skipped components).
+pub const NOTES_FILE: &str = "import_notes.txt";
+
+/// Arguments of `gearmesh import`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ImportArgs {
+    /// REXS file: XML (`.rexs`) or JSON (`.rexsj`), REXS 1.0 to 1.5.
+    pub file: PathBuf,
+    /// Output folder for the stage inputs (`stage1_rexs<ID>.toml`, …) and `import_notes.txt`;
+    /// the rules of `gearmesh run --out` apply (a folder holding anything else is refused).
+    #[arg(long, short, default_value = "gearmesh-import")]
+    pub out: PathBuf,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Runs `gearmesh import`.
+pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let shown = args.file.display().to_string();
+    let unit = gearmesh_rexs::read_file(&args.file)
+        .map_err(|e| Failure::input("input file", &shown, e.to_string()))?;
+    let source = args
+        .file
+        .file_name()
+        .map_or(shown.clone(), |n| n.to_string_lossy().into_owned());
+    let mut files = Vec::new();
+    let mut problems = Vec::new();
+    for k in 1..=unit.stages.len() {
+        let text = stage_toml(&unit, k, &source);
+        let name = stage_file_name(k, &unit.stages[k - 1]);
+        match Analysis::from_toml(&text) {
+            Ok(a) => files.push((name, text, a)),
+            Err(e) => problems.extend(e.problems.into_iter().map(|mut p| {
+                p.key = format!("{name}: {}", p.key);
+                p
+            })),
+        }
+    }
+    if !problems.is_empty() {
+        return Err(Failure::Input(gearmesh::InputError { problems }));
+    }
+    let staging = Staging::new(&args.out, COMMAND)?;
+    for (name, text, _) in &files {
+        let mut w = staging.create(name)?;
+        w.write_all(text.as_bytes())
+            .and_then(|()| w.flush())
+            .with_context(|| format!("writing {name}"))?;
+    }
+    let notes = notes_text(&unit, &source);
+    let mut w = staging.create(NOTES_FILE)?;
+    w.write_all(notes.as_bytes())
+        .and_then(|()| w.flush())
+        .with_context(|| format!("writing {NOTES_FILE}"))?;
+    drop(w);
+    for n in staging.commit(COMMAND)? {
+        eprintln!("warning: {n}");
+    }
+    if !args.quiet {
+        crate::cli::print(out, &summary(&unit, &files, &args.out))?;
+        for s in &unit.stages {
+            for n in &s.notes {
+                eprintln!("{n}");
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every note of the import, file-level first, then per stage.
+fn notes_text(unit: &gearmesh_rexs::Unit, source: &str) -> String {
+    let mut t = format!(
+        "gearmesh import of {source} (REXS {}{})\n\n",
+        unit.version,
+        if unit.application.is_empty() {
+            String::new()
+        } else {
+            format!(", written by {}", unit.application)
+        }
+    );
+    for n in &unit.notes {
+        t.push_str(&format!("{n}\n"));
+    }
+    for (k, s) in unit.stages.iter().enumerate() {
+        t.push_str(&format!(
+            "\nstage {} ({}): cylindrical_stage {} \"{}\"\n",
+            k + 1,
+            stage_file_name(k + 1, s),
+            s.id,
+            s.name
+        ));
+        for n in &s.notes {
+            t.push_str(&format!("  {n}\n"));
+        }
+    }
+    t
+}
+
+/// One line per stage: file, teeth, module, helix, centre distance, contact ratios, torque.
+fn summary(
+    unit: &gearmesh_rexs::Unit,
+    files: &[(String, String, Analysis)],
+    dir: &std::path::Path,
+) -> String {
+    let mut t = format!(
+        "imported {} cylindrical stage(s) from REXS {} into {}:\n",
+        files.len(),
+        unit.version,
+        dir.display()
+    );
+    for ((name, _, a), s) in files.iter().zip(&unit.stages) {
+        let p = a.pair();
+        t.push_str(&format!(
+            "  {name}: z = {}/{}, m_n = {} mm, β = {}°, a = {:.4} mm, ε_α = {:.4}, ε_β = {:.4}, T_pinion = {} N·m{}\n",
+            s.pinion.teeth,
+            s.gear.teeth,
+            s.normal_module_mm,
+            s.helix_angle_deg,
+            p.center_distance * 1e3,
+            p.contact_ratio,
+            p.helix.overlap_ratio,
+            (s.torque_nm * 1e6).round() / 1e6,
+            if s.notes.is_empty() {
+                String::new()
+            } else {
+                format!(" ({} note(s))", s.notes.len())
+            }
+        ));
+    }
+    let skipped = unit.notes.len();
+    if skipped > 0 {
+        t.push_str(&format!(
+            "  {skipped} note(s) on skipped components and stages: {}\n",
+            dir.join(NOTES_FILE).display()
+        ));
+    }
+    t
+}
