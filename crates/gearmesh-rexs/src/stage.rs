@@ -13,7 +13,7 @@ use crate::RexsError;
 mod gear;
 mod loads;
 
-pub use gear::{EndRelief, GearData, Rack, TipRelief};
+pub use gear::{backlash_mm, zero_backlash_center_distance, EndRelief, GearData, Rack, TipRelief};
 pub use loads::LoadCaseLoad;
 
 /// Why a note was made.
@@ -105,8 +105,8 @@ pub struct Stage {
     pub speed_rpm: Option<f64>,
     /// The load spectrum's cases at this stage (pinion torque and speed).
     pub load_cases: Vec<LoadCaseLoad>,
-    /// Normal backlash from the tooth-thickness allowances and the centre-distance deviation
-    /// (µm), when the file gives both allowances.
+    /// Backlash along the transverse line of action from the centre distance and the
+    /// tooth-thickness allowances (µm, [`gear::backlash_mm`]), when the file gives both allowances.
     pub backlash_um: Option<f64>,
     /// Zero-backlash centre distance a0 of the nominal teeth (mm, ISO 21771).
     pub zero_backlash_center_distance_mm: f64,

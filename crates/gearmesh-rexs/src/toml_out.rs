@@ -179,7 +179,7 @@ fn load(t: &mut String, s: &Stage) {
             let _ = writeln!(t, "# speed_rpm = [{}]", v.join(", "));
         }
         if let Some(j) = s.backlash_um {
-            let _ = writeln!(t, "# normal backlash from the thickness allowances and the centre distance: j_n = 2 (a − a0) sin α_wt cos β_b − (A_sne1 + A_sne2) cos α_n");
+            let _ = writeln!(t, "# backlash along the line of action from the centre distance and the thickness allowances A_sne (docs/rexs.md)");
             let _ = writeln!(t, "# backlash_um = {}", num((j * 1e4).round() / 1e4));
         }
     }

@@ -510,7 +510,7 @@ pub(crate) fn pair(
     }
     let a0 = zero_backlash_center_distance(&pinion, &gear);
     let backlash_um = match (pinion.thickness_allowance_mm, gear.thickness_allowance_mm) {
-        (Some(s1), Some(s2)) => Some(backlash_mm(&pinion, &gear, center.unwrap_or(a0), a0, s1 + s2) * 1e3),
+        (Some(s1), Some(s2)) => Some(backlash_mm(&pinion, &gear, center.unwrap_or(a0).max(a0), s1, s2) * 1e3),
         _ => {
             if pinion.tolerance_series.is_some() || gear.tolerance_series.is_some() {
                 notes.push(Note::new(NoteKind::Info, Some(stage), Some("tooth_thickness_deviation_tolerance_series_din_3967_1978"), "a DIN 3967 tolerance series is given but not tooth-thickness allowances in mm: the series' tables are not built in, the allowances are not applied (give chordal_tooth_thickness_upper_deviation)"));
@@ -578,13 +578,24 @@ pub fn zero_backlash_center_distance(p: &GearData, g: &GearData) -> f64 {
     (p.base_diameter_mm() + g.base_diameter_mm()) / (2.0 * inv_inverse(inv_w).cos())
 }
 
-/// Normal backlash (mm) from the centre-distance departure and the thickness allowances (DIN
-/// 3967 / ISO 21771): j_n = 2 (a − a0) sin α_wt cos β_b − (A_sn1 + A_sn2) cos α_n.
-fn backlash_mm(p: &GearData, g: &GearData, a: f64, a0: f64, allowances: f64) -> f64 {
+/// Backlash along the transverse line of action (mm; gearmesh's `j_n` and
+/// `dynamics.backlash_um`): j = p_bt − s_bt1 − s_bt2 on the base circle at the operating
+/// pressure angle, j = 2π r_b1/z1 − 2 r_b1 (ψ_b1 − inv α_wt) − 2 r_b2 (ψ_b2 − inv α_wt), with the
+/// base half angle ψ_b = π/(2z) + 2 x tan α_n/z + inv α_t + A_sn/(d cos β) (ISO 21771: the
+/// thickness allowance A_sn is normal, A_st = A_sn/cos β on the reference circle d).
+pub fn backlash_mm(p: &GearData, g: &GearData, a: f64, allowance_p: f64, allowance_g: f64) -> f64 {
     let (alpha_t, cb) = transverse(p.pressure_angle_deg, p.helix_deg.abs());
-    let rb = (p.base_diameter_mm() + g.base_diameter_mm()) / 2.0;
-    let alpha_wt = (rb / a).clamp(-1.0, 1.0).acos();
-    let beta_b = (p.helix_deg.abs().to_radians().tan() * alpha_t.cos()).atan();
-    let _ = cb;
-    2.0 * (a - a0) * alpha_wt.sin() * beta_b.cos() - allowances * p.pressure_angle_deg.to_radians().cos()
+    let (rb1, rb2) = (p.base_diameter_mm() / 2.0, g.base_diameter_mm() / 2.0);
+    let inv_w = inv(((rb1 + rb2) / a).clamp(-1.0, 1.0).acos());
+    let tan_n = p.pressure_angle_deg.to_radians().tan();
+    let psi = |x: &GearData, allowance: f64| {
+        let z = f64::from(x.teeth);
+        std::f64::consts::PI / (2.0 * z)
+            + 2.0 * x.profile_shift * tan_n / z
+            + inv(alpha_t)
+            + allowance / (x.reference_diameter_mm() * cb)
+    };
+    2.0 * std::f64::consts::PI * rb1 / f64::from(p.teeth)
+        - 2.0 * rb1 * (psi(p, allowance_p) - inv_w)
+        - 2.0 * rb2 * (psi(g, allowance_g) - inv_w)
 }
