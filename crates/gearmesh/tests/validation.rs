@@ -187,6 +187,22 @@ fn centre_distance_below_zero_backlash_is_refused_above_is_a_note() {
     assert!(normal_backlash(shifted.pair()).abs() < 1e-15);
 }
 
+/// docs/model.md §2.1: a centre distance short of a0 by no more than the rounding of the given
+/// numbers explains, δ = 0.5 µm + 2 · 0.0005 · m_n sin α_t / sin α_wt0, is taken as a0 with the
+/// `backlash_rounding` note. Table 1 (m = 1 mm, x = 0): α_wt0 = α_t, δ = 0.5 + 1.0 = 1.5 µm.
+#[test]
+fn centre_distance_within_rounding_of_a0_is_taken_as_a0_beyond_it_refused() {
+    let inside = accepted(&table1_with("", "", "center_distance_mm = 39.9986", ""));
+    assert!((inside.pair().center_distance - 40e-3).abs() < 1e-15);
+    assert_eq!(inside.pair().rounded_center_distance, Some(39.9986e-3));
+    let codes: Vec<&str> = inside.input_warnings().iter().map(|w| w.code).collect();
+    assert_eq!(codes, ["backlash_rounding"]);
+    assert!(normal_backlash(inside.pair()).abs() < 1e-15);
+    let p = errors(&table1_with("", "", "center_distance_mm = 39.9984", ""));
+    let c = find(&p, "pair.center_distance_mm");
+    assert!(c.message.contains("1.500 µm"), "{}", c.message);
+}
+
 #[test]
 fn nan_and_infinity_literals_are_refused_by_range_or_type() {
     // TOML 1.0 has nan and inf float literals: the parser accepts them, validation refuses them.
