@@ -26,10 +26,16 @@ fn entries(dir: &Path) -> Vec<String> {
 fn imports_every_stage_and_each_input_passes_check() {
     let dir = tempfile::tempdir().unwrap();
     let file = rexs("SEW_3-stage_cylindrical_gearbox_1.0.rexs");
-    let out = gearmesh(&["import", file.to_str().unwrap(), "-o", "unit"], dir.path());
+    let out = gearmesh(
+        &["import", file.to_str().unwrap(), "-o", "unit"],
+        dir.path(),
+    );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
-    assert!(stdout.contains("imported 3 cylindrical stage(s)"), "{stdout}");
+    assert!(
+        stdout.contains("imported 3 cylindrical stage(s)"),
+        "{stdout}"
+    );
     assert!(stdout.contains("z = 13/76"), "{stdout}");
     let unit = dir.path().join("unit");
     assert_eq!(
@@ -42,17 +48,31 @@ fn imports_every_stage_and_each_input_passes_check() {
             "stage3_rexs55.toml"
         ]
     );
-    for f in ["stage1_rexs6.toml", "stage2_rexs37.toml", "stage3_rexs55.toml"] {
+    for f in [
+        "stage1_rexs6.toml",
+        "stage2_rexs37.toml",
+        "stage3_rexs55.toml",
+    ] {
         let path = unit.join(f);
         let check = gearmesh(&["check", path.to_str().unwrap()], dir.path());
         assert_eq!(check.status.code(), Some(0), "{f}: {}", text(&check.stderr));
         assert!(text(&check.stdout).contains("input is valid"));
     }
     // The stage: accepted with the rounding note, not refused.
-    let check = gearmesh(&["check", unit.join("stage2_rexs37.toml").to_str().unwrap()], dir.path());
-    assert!(text(&check.stdout).contains("backlash_rounding"), "{}", text(&check.stdout));
+    let check = gearmesh(
+        &["check", unit.join("stage2_rexs37.toml").to_str().unwrap()],
+        dir.path(),
+    );
+    assert!(
+        text(&check.stdout).contains("backlash_rounding"),
+        "{}",
+        text(&check.stdout)
+    );
     // Importing again into the same folder replaces the earlier import.
-    let again = gearmesh(&["import", file.to_str().unwrap(), "-o", "unit", "-q"], dir.path());
+    let again = gearmesh(
+        &["import", file.to_str().unwrap(), "-o", "unit", "-q"],
+        dir.path(),
+    );
     assert_eq!(again.status.code(), Some(0), "{}", text(&again.stderr));
     assert_eq!(text(&again.stdout), "");
 }
@@ -61,14 +81,20 @@ fn imports_every_stage_and_each_input_passes_check() {
 fn an_imported_stage_runs() {
     let dir = tempfile::tempdir().unwrap();
     let file = rexs("spur_stage_1.5.rexs");
-    let out = gearmesh(&["import", file.to_str().unwrap(), "-o", "unit", "-q"], dir.path());
+    let out = gearmesh(
+        &["import", file.to_str().unwrap(), "-o", "unit", "-q"],
+        dir.path(),
+    );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let input = dir.path().join("unit/stage1_rexs10.toml");
     let short = std::fs::read_to_string(&input)
         .unwrap()
         .replace("[load]", "[sweep]\npositions_per_cycle = 24\n\n[load]");
     std::fs::write(dir.path().join("short.toml"), short).unwrap();
-    let run = gearmesh(&["run", "short.toml", "-o", "res", "--no-plots", "-q"], dir.path());
+    let run = gearmesh(
+        &["run", "short.toml", "-o", "res", "--no-plots", "-q"],
+        dir.path(),
+    );
     assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
     assert!(dir.path().join("res/mesh.csv").exists());
 }
@@ -78,7 +104,11 @@ fn bad_and_truncated_files_exit_2_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let full = std::fs::read_to_string(rexs("spur_stage_1.5.rexs")).unwrap();
     std::fs::write(dir.path().join("cut.rexs"), &full[..full.len() / 2]).unwrap();
-    std::fs::write(dir.path().join("nan.rexs"), full.replacen(">21<", ">abc<", 1)).unwrap();
+    std::fs::write(
+        dir.path().join("nan.rexs"),
+        full.replacen(">21<", ">abc<", 1),
+    )
+    .unwrap();
     for (file, expect) in [
         ("cut.rexs", "truncated"),
         ("nan.rexs", "`number_of_teeth`"),
@@ -91,7 +121,10 @@ fn bad_and_truncated_files_exit_2_and_write_nothing() {
         assert!(!dir.path().join("unit").exists(), "{file}: nothing written");
     }
     let worm = rexs("FVA_worm_stage_1-4.rexs");
-    let out = gearmesh(&["import", worm.to_str().unwrap(), "-o", "unit"], dir.path());
+    let out = gearmesh(
+        &["import", worm.to_str().unwrap(), "-o", "unit"],
+        dir.path(),
+    );
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("worm_stage 3"));
     assert!(!dir.path().join("unit").exists());
@@ -104,17 +137,26 @@ fn a_folder_holding_other_files_is_refused_untouched() {
     std::fs::create_dir(&unit).unwrap();
     std::fs::write(unit.join("my_notes.txt"), "mine").unwrap();
     let file = rexs("spur_stage_1.5.rexs");
-    let out = gearmesh(&["import", file.to_str().unwrap(), "-o", "unit"], dir.path());
+    let out = gearmesh(
+        &["import", file.to_str().unwrap(), "-o", "unit"],
+        dir.path(),
+    );
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
     assert_eq!(entries(&unit), ["my_notes.txt"]);
-    assert_eq!(std::fs::read_to_string(unit.join("my_notes.txt")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(unit.join("my_notes.txt")).unwrap(),
+        "mine"
+    );
 }
 
 #[test]
 fn the_example_unit_imports() {
     let dir = tempfile::tempdir().unwrap();
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/two_stage_unit.rexs");
-    let out = gearmesh(&["import", file.to_str().unwrap(), "-o", "unit"], dir.path());
+    let out = gearmesh(
+        &["import", file.to_str().unwrap(), "-o", "unit"],
+        dir.path(),
+    );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     assert!(dir.path().join("unit/stage1_rexs10.toml").exists());
     assert!(dir.path().join("unit/stage2_rexs20.toml").exists());

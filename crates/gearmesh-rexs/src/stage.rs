@@ -175,7 +175,7 @@ impl Unit {
                 Err(note) => notes.push(note),
             }
         }
-        loads::apply(doc, &mut stages, &mut notes)?;
+        loads::apply(doc, &mut stages)?;
         list_skipped(doc, &used, &mut notes);
         if stages.is_empty() {
             let why: Vec<String> = notes
@@ -240,7 +240,11 @@ fn list_skipped(doc: &Document, used: &[u64], notes: &mut Vec<Note>) {
             kind: NoteKind::Skipped,
             component: None,
             attribute: None,
-            message: format!("{} {kind} (id {}): not meshed by gearmesh", ids.len(), ids.join(", ")),
+            message: format!(
+                "{} {kind} (id {}): not meshed by gearmesh",
+                ids.len(),
+                ids.join(", ")
+            ),
         });
     }
 }
@@ -273,8 +277,10 @@ fn read_stage(
     g2: Option<u64>,
 ) -> Result<Result<Stage, Note>, RexsError> {
     let skip = |msg: String| Ok(Err(Note::new(NoteKind::Skipped, Some(stage), None, msg)));
-    let (Some(c1), Some(c2)) = (g1.and_then(|i| doc.component(i)), g2.and_then(|i| doc.component(i)))
-    else {
+    let (Some(c1), Some(c2)) = (
+        g1.and_then(|i| doc.component(i)),
+        g2.and_then(|i| doc.component(i)),
+    ) else {
         return skip("the stage relation does not name gear_1 and gear_2".into());
     };
     for c in [c1, c2] {
@@ -286,12 +292,13 @@ fn read_stage(
             ));
         }
     }
-    if doc
-        .relations
-        .iter()
-        .any(|r| r.kind == "assembly" && r.role("part") == Some(stage.id)
-            && r.role("assembly").and_then(|a| doc.component(a)).is_some_and(|a| a.kind == "planetary_stage"))
-    {
+    if doc.relations.iter().any(|r| {
+        r.kind == "assembly"
+            && r.role("part") == Some(stage.id)
+            && r.role("assembly")
+                .and_then(|a| doc.component(a))
+                .is_some_and(|a| a.kind == "planetary_stage")
+    }) {
         return skip("part of a planetary stage: its load split over the planets is not modelled, not imported".into());
     }
     let mut notes = Vec::new();

@@ -35,15 +35,39 @@ pub fn stage_toml(unit: &Unit, k: usize, source: &str) -> String {
 
 fn header(t: &mut String, unit: &Unit, k: usize, source: &str) {
     let s = &unit.stages[k - 1];
-    let _ = writeln!(t, "# gearmesh input imported from {source} (REXS {}{})", unit.version,
-        if unit.application.is_empty() { String::new() } else { format!(", written by {}", unit.application) });
-    let _ = writeln!(t, "# stage {k} of {}: cylindrical_stage {} \"{}\"{}", unit.stages.len(), s.id, s.name,
-        if unit.name.is_empty() { String::new() } else { format!(" of gear unit \"{}\"", unit.name) });
+    let _ = writeln!(
+        t,
+        "# gearmesh input imported from {source} (REXS {}{})",
+        unit.version,
+        if unit.application.is_empty() {
+            String::new()
+        } else {
+            format!(", written by {}", unit.application)
+        }
+    );
+    let _ = writeln!(
+        t,
+        "# stage {k} of {}: cylindrical_stage {} \"{}\"{}",
+        unit.stages.len(),
+        s.id,
+        s.name,
+        if unit.name.is_empty() {
+            String::new()
+        } else {
+            format!(" of gear unit \"{}\"", unit.name)
+        }
+    );
     let _ = writeln!(t, "# pinion = cylindrical_gear {} \"{}\" (z = {}), gear = cylindrical_gear {} \"{}\" (z = {})",
         s.pinion.id, s.pinion.name, s.pinion.teeth, s.gear.id, s.gear.name, s.gear.teeth);
-    let _ = writeln!(t, "# The mapping of every key: docs/rexs.md. Check it with `gearmesh check FILE`.");
+    let _ = writeln!(
+        t,
+        "# The mapping of every key: docs/rexs.md. Check it with `gearmesh check FILE`."
+    );
     if !s.notes.is_empty() {
-        let _ = writeln!(t, "#\n# Import notes (defaults used, placeholders refused):");
+        let _ = writeln!(
+            t,
+            "#\n# Import notes (defaults used, placeholders refused):"
+        );
         for n in &s.notes {
             let _ = writeln!(t, "#   {n}");
         }
@@ -53,28 +77,63 @@ fn header(t: &mut String, unit: &Unit, k: usize, source: &str) {
 
 fn pair(t: &mut String, s: &Stage) {
     let _ = writeln!(t, "[pair]");
-    let _ = writeln!(t, "# normal module m_n: cylindrical_gear {} normal_module", s.pinion.id);
+    let _ = writeln!(
+        t,
+        "# normal module m_n: cylindrical_gear {} normal_module",
+        s.pinion.id
+    );
     let _ = writeln!(t, "module_mm = {}", num(s.normal_module_mm));
-    let _ = writeln!(t, "# normal pressure angle α_n: the gears' left flanks, normal_pressure_angle");
+    let _ = writeln!(
+        t,
+        "# normal pressure angle α_n: the gears' left flanks, normal_pressure_angle"
+    );
     let _ = writeln!(t, "pressure_angle_deg = {}", num(s.pressure_angle_deg));
-    let _ = writeln!(t, "# face width in mesh: {}", match s.face_offset_mm {
-        Some(e) => format!("b = {} and {} mm, face centres {} mm apart (support_vector along u_axis_vector)", s.pinion.face_width_mm, s.gear.face_width_mm, num(e)),
-        None => format!("common_face_width or the smaller of face_width {} and {} mm", s.pinion.face_width_mm, s.gear.face_width_mm),
-    });
+    let _ = writeln!(
+        t,
+        "# face width in mesh: {}",
+        match s.face_offset_mm {
+            Some(e) => format!(
+                "b = {} and {} mm, face centres {} mm apart (support_vector along u_axis_vector)",
+                s.pinion.face_width_mm,
+                s.gear.face_width_mm,
+                num(e)
+            ),
+            None => format!(
+                "common_face_width or the smaller of face_width {} and {} mm",
+                s.pinion.face_width_mm, s.gear.face_width_mm
+            ),
+        }
+    );
     let _ = writeln!(t, "face_width_mm = {}", num(s.face_width_mm));
-    let _ = writeln!(t, "# zero-backlash centre distance of these teeth (ISO 21771): a0 = {:.6} mm", s.zero_backlash_center_distance_mm);
+    let _ = writeln!(
+        t,
+        "# zero-backlash centre distance of these teeth (ISO 21771): a0 = {:.6} mm",
+        s.zero_backlash_center_distance_mm
+    );
     match s.center_distance_mm {
         Some(a) => {
             let _ = writeln!(t, "# cylindrical_stage {} center_distance", s.id);
             let _ = writeln!(t, "center_distance_mm = {}", num(a));
         }
         None => {
-            let _ = writeln!(t, "# the file gives no center_distance: the zero-backlash distance is used");
+            let _ = writeln!(
+                t,
+                "# the file gives no center_distance: the zero-backlash distance is used"
+            );
         }
     }
     if s.helix_angle_deg != 0.0 {
-        let hand = if s.pinion.helix_deg > 0.0 { "right" } else { "left" };
-        let _ = writeln!(t, "# helix_angle_reference_diameter: pinion {}° ({hand} hand), gear {}°", num(s.pinion.helix_deg), num(s.gear.helix_deg));
+        let hand = if s.pinion.helix_deg > 0.0 {
+            "right"
+        } else {
+            "left"
+        };
+        let _ = writeln!(
+            t,
+            "# helix_angle_reference_diameter: pinion {}° ({hand} hand), gear {}°",
+            num(s.pinion.helix_deg),
+            num(s.gear.helix_deg)
+        );
         let _ = writeln!(t, "helix_angle_deg = {}", num(s.helix_angle_deg));
     }
     let _ = writeln!(t);
@@ -86,10 +145,17 @@ fn gear(t: &mut String, name: &str, g: &GearData) {
     let _ = writeln!(t, "teeth = {}", g.teeth);
     let _ = writeln!(t, "# addendum_modification_coefficient (left flank)");
     let _ = writeln!(t, "profile_shift = {}", num(g.profile_shift));
-    let _ = writeln!(t, "# {}", match g.tip_diameter_mm {
-        Some(da) => format!("from tip_diameter d_a = {da} mm: h_a* = (d_a − d)/(2 m_n) − x, d = {:.6} mm", g.reference_diameter_mm()),
-        None => "no usable tip_diameter: the basic profile's addendum or the default".into(),
-    });
+    let _ = writeln!(
+        t,
+        "# {}",
+        match g.tip_diameter_mm {
+            Some(da) => format!(
+                "from tip_diameter d_a = {da} mm: h_a* = (d_a − d)/(2 m_n) − x, d = {:.6} mm",
+                g.reference_diameter_mm()
+            ),
+            None => "no usable tip_diameter: the basic profile's addendum or the default".into(),
+        }
+    );
     let _ = writeln!(t, "addendum_coeff = {}", num(g.addendum_coeff));
     let _ = writeln!(t, "# {}", match g.root_diameter_mm {
         Some(df) => format!("from root_diameter d_f = {df} mm: c* = (d − d_f)/(2 m_n) + x − h_a*"),
@@ -99,19 +165,37 @@ fn gear(t: &mut String, name: &str, g: &GearData) {
         },
     });
     let _ = writeln!(t, "tip_clearance_coeff = {}", num(g.tip_clearance_coeff));
-    let _ = writeln!(t, "# inner_diameter / 2, or the default R_f/3 (see the notes above)");
+    let _ = writeln!(
+        t,
+        "# inner_diameter / 2, or the default R_f/3 (see the notes above)"
+    );
     let _ = writeln!(t, "bore_radius_mm = {}", num(g.bore_radius_mm));
-    let _ = writeln!(t, "# {}", g.material.as_deref().map_or("no material: steel".to_string(), |m| format!("elastic_modulus, poisson_ratio of {m}")));
+    let _ = writeln!(
+        t,
+        "# {}",
+        g.material
+            .as_deref()
+            .map_or("no material: steel".to_string(), |m| format!(
+                "elastic_modulus, poisson_ratio of {m}"
+            ))
+    );
     let _ = writeln!(t, "youngs_modulus_mpa = {}", num(g.youngs_modulus_mpa));
     let _ = writeln!(t, "poisson_ratio = {}", num(g.poisson_ratio));
     if let Some(a) = g.thickness_allowance_mm {
         let _ = writeln!(t, "# chordal_tooth_thickness_upper_deviation A_sne = {a} mm (applied to the backlash, [dynamics] below)");
     }
     if let Some(s) = &g.tolerance_series {
-        let _ = writeln!(t, "# DIN 3967 tooth-thickness deviation series {s} (tables not built in: not applied)");
+        let _ = writeln!(
+            t,
+            "# DIN 3967 tooth-thickness deviation series {s} (tables not built in: not applied)"
+        );
     }
     if let Some(r) = &g.rack {
-        let _ = writeln!(t, "# rack_shaped_tool {}: for model.tooth_form = \"generated\" remove the leading `# `", r.id);
+        let _ = writeln!(
+            t,
+            "# rack_shaped_tool {}: for model.tooth_form = \"generated\" remove the leading `# `",
+            r.id
+        );
         let _ = writeln!(t, "# [{name}.rack]");
         let _ = writeln!(t, "# dedendum_coeff = {}", num(r.tool_addendum));
         if let Some(d) = r.tool_dedendum {
@@ -123,7 +207,16 @@ fn gear(t: &mut String, name: &str, g: &GearData) {
     }
     let _ = writeln!(t);
     if let Some(r) = &g.tip_relief {
-        let _ = writeln!(t, "# tip_relief {}: tip_relief_depth, {}", r.id, if r.measure == "radial" { "length (d_a − tip_relief_datum_diameter)/2" } else { "tip_relief_datum_length (a roll length)" });
+        let _ = writeln!(
+            t,
+            "# tip_relief {}: tip_relief_depth, {}",
+            r.id,
+            if r.measure == "radial" {
+                "length (d_a − tip_relief_datum_diameter)/2"
+            } else {
+                "tip_relief_datum_length (a roll length)"
+            }
+        );
         let _ = writeln!(t, "[{name}.tip_relief]");
         let _ = writeln!(t, "amplitude_um = {}", num(r.amplitude_um));
         let _ = writeln!(t, "length_mm = {}", num(r.length_mm));
@@ -131,22 +224,37 @@ fn gear(t: &mut String, name: &str, g: &GearData) {
         let _ = writeln!(t, "shape = \"{}\"\n", r.shape);
     }
     if let Some(c) = g.crowning_um {
-        let _ = writeln!(t, "# helix_crowning: helix_crowning_amount_datum_face / _non_datum_face");
+        let _ = writeln!(
+            t,
+            "# helix_crowning: helix_crowning_amount_datum_face / _non_datum_face"
+        );
         let _ = writeln!(t, "[{name}.lead_crowning]\namplitude_um = {}\n", num(c));
     }
     if let Some(e) = &g.end_relief {
-        let _ = writeln!(t, "# end_relief_datum_face / end_relief_non_datum_face: depth and length");
-        let _ = writeln!(t, "[{name}.end_relief]\namplitude_um = {}\nlength_mm = {}\n", num(e.amplitude_um), num(e.length_mm));
+        let _ = writeln!(
+            t,
+            "# end_relief_datum_face / end_relief_non_datum_face: depth and length"
+        );
+        let _ = writeln!(
+            t,
+            "[{name}.end_relief]\namplitude_um = {}\nlength_mm = {}\n",
+            num(e.amplitude_um),
+            num(e.length_mm)
+        );
     }
 }
 
 fn load(t: &mut String, s: &Stage) {
     let _ = writeln!(t, "[load]");
-    let _ = writeln!(t, "# {}", if s.torque_given {
-        "torque of the external load carried to this stage's pinion through the stage ratios (lossless)"
-    } else {
-        "no torque in the file: the default of docs/rexs.md (see the notes above)"
-    });
+    let _ = writeln!(
+        t,
+        "# {}",
+        if s.torque_given {
+            "torque of the external load carried to this stage's pinion through the stage ratios (lossless)"
+        } else {
+            "no torque in the file: the default of docs/rexs.md (see the notes above)"
+        }
+    );
     let _ = writeln!(t, "torque_nm = {}", num((s.torque_nm * 1e9).round() / 1e9));
     let _ = writeln!(t);
     let mut torques: Vec<f64> = Vec::new();
@@ -159,20 +267,41 @@ fn load(t: &mut String, s: &Stage) {
     if torques.len() > 1 {
         let _ = writeln!(t, "# the load spectrum as a study over the pinion torque:");
         for c in &s.load_cases {
-            let _ = writeln!(t, "#   load case {}: {} N·m{}{}", c.id, num((c.torque_nm * 1e9).round() / 1e9),
-                c.speed_rpm.map(|n| format!(" at {} rpm", num((n * 1e6).round() / 1e6))).unwrap_or_default(),
-                c.duration_percent.map(|d| format!(", {} % of the time", num(d))).unwrap_or_default());
+            let _ = writeln!(
+                t,
+                "#   load case {}: {} N·m{}{}",
+                c.id,
+                num((c.torque_nm * 1e9).round() / 1e9),
+                c.speed_rpm
+                    .map(|n| format!(" at {} rpm", num((n * 1e6).round() / 1e6)))
+                    .unwrap_or_default(),
+                c.duration_percent
+                    .map(|d| format!(", {} % of the time", num(d)))
+                    .unwrap_or_default()
+            );
         }
         let values: Vec<String> = torques.iter().map(|v| num(*v)).collect();
-        let _ = writeln!(t, "[study]\nkey = \"load.torque_nm\"\nvalues = [{}]\n", values.join(", "));
+        let _ = writeln!(
+            t,
+            "[study]\nkey = \"load.torque_nm\"\nvalues = [{}]\n",
+            values.join(", ")
+        );
     }
-    let mut speeds: Vec<f64> = s.load_cases.iter().filter_map(|c| c.speed_rpm).map(|n| (n * 1e6).round() / 1e6).collect();
+    let mut speeds: Vec<f64> = s
+        .load_cases
+        .iter()
+        .filter_map(|c| c.speed_rpm)
+        .map(|n| (n * 1e6).round() / 1e6)
+        .collect();
     if speeds.is_empty() {
         speeds.extend(s.speed_rpm.map(|n| (n * 1e6).round() / 1e6));
     }
     speeds.dedup();
     if !speeds.is_empty() || s.backlash_um.is_some() {
-        let _ = writeln!(t, "# dynamics at the file's pinion speeds: remove the leading `# ` to run it");
+        let _ = writeln!(
+            t,
+            "# dynamics at the file's pinion speeds: remove the leading `# ` to run it"
+        );
         let _ = writeln!(t, "# [dynamics]");
         if !speeds.is_empty() {
             let v: Vec<String> = speeds.iter().map(|v| num(*v)).collect();

@@ -96,7 +96,9 @@ mod tests {
         assert_eq!(factor("N / mm^2", Quantity::Stress), Some(1.0));
         assert_eq!(factor("N m", Quantity::Torque), Some(1.0));
         assert_eq!(factor("1 / min", Quantity::Speed), Some(1.0));
-        assert!((factor("rad", Quantity::Angle).unwrap() * std::f64::consts::PI - 180.0).abs() < 1e-12);
+        assert!(
+            (factor("rad", Quantity::Angle).unwrap() * std::f64::consts::PI - 180.0).abs() < 1e-12
+        );
         assert_eq!(factor("none", Quantity::Ratio), Some(1.0));
         assert_eq!(factor("mm", Quantity::Angle), None);
         assert_eq!(factor("inch", Quantity::Length), None);

@@ -25,11 +25,14 @@ pub fn parse(text: &str) -> Result<Document, RexsError> {
         .attribute("version")
         .ok_or_else(|| RexsError::Format("<model> has no version attribute".into()))?
         .to_string();
-    let application = [model.attribute("applicationId"), model.attribute("applicationVersion")]
-        .into_iter()
-        .flatten()
-        .collect::<Vec<_>>()
-        .join(" ");
+    let application = [
+        model.attribute("applicationId"),
+        model.attribute("applicationVersion"),
+    ]
+    .into_iter()
+    .flatten()
+    .collect::<Vec<_>>()
+    .join(" ");
     let mut relations = Vec::new();
     let mut components = Vec::new();
     let mut load_cases = Vec::new();

@@ -109,7 +109,11 @@ fn spur_stage_matches_the_file_and_iso_21771() {
     // a0 by hand 61.485789 mm; the importer states it in the file's comment.
     assert!((s.zero_backlash_center_distance_mm - h.a0).abs() < 1e-9);
     let eps = h.contact_ratio([23.4, 42.1], 61.5);
-    assert!((p.contact_ratio - eps).abs() < 1e-9, "{} vs {eps}", p.contact_ratio);
+    assert!(
+        (p.contact_ratio - eps).abs() < 1e-9,
+        "{} vs {eps}",
+        p.contact_ratio
+    );
     assert!((a.torque() - 120.0).abs() < 1e-12);
     assert_eq!(s.speed_rpm, Some(1500.0));
 }
@@ -132,7 +136,11 @@ fn helical_stage_with_modifications_and_a_load_spectrum() {
     let h = hand([23, 40], 3.0, 20.0, 15.0, [0.3, 0.0]);
     assert!((p.pressure_angle - h.alpha_t).abs() < 1e-12);
     let eps = h.contact_ratio([39.5, 65.0], 98.75);
-    assert!((p.contact_ratio - eps).abs() < 1e-9, "{} vs {eps}", p.contact_ratio);
+    assert!(
+        (p.contact_ratio - eps).abs() < 1e-9,
+        "{} vs {eps}",
+        p.contact_ratio
+    );
     // Overlap ratio ε_β = b sin β / (π m_n) with the face width in mesh, min(30, 28) mm.
     let eb = 28.0 * 15f64.to_radians().sin() / (std::f64::consts::PI * 3.0);
     assert!((p.helix.overlap_ratio - eb).abs() < 1e-12);
@@ -144,7 +152,10 @@ fn helical_stage_with_modifications_and_a_load_spectrum() {
     assert_eq!(r.measure, "radial");
     assert!((s.pinion.crowning_um.unwrap() - 8.0).abs() < 1e-12);
     let g = s.gear.tip_relief.as_ref().expect("wheel relief");
-    assert_eq!((g.amplitude_um, g.length_mm, g.measure), (10.0, 1.2, "line_of_action"));
+    assert_eq!(
+        (g.amplitude_um, g.length_mm, g.measure),
+        (10.0, 1.2, "line_of_action")
+    );
     let e = s.gear.end_relief.as_ref().expect("end relief");
     assert!((e.amplitude_um - 10.0).abs() < 1e-12 && (e.length_mm - 3.0).abs() < 1e-12);
     // The load spectrum: three cases, the study over the pinion torque.
@@ -186,13 +197,19 @@ fn two_stage_unit_carries_torque_and_speed_through_the_ratio() {
         assert!((p.pinion.tip_radius * 1e3 - ra[0]).abs() < 1e-9);
         assert!((p.center_distance * 1e3 - cd).abs() < 1e-12);
         let eps = h.contact_ratio(ra, cd);
-        assert!((p.contact_ratio - eps).abs() < 1e-9, "stage {k}: {} vs {eps}", p.contact_ratio);
+        assert!(
+            (p.contact_ratio - eps).abs() < 1e-9,
+            "stage {k}: {} vs {eps}",
+            p.contact_ratio
+        );
         // Material from the shafts (an integral pinion carries its shaft's material).
         assert!((p.pinion.youngs_modulus - 210e9).abs() < 1.0);
     }
     // The bearing and the casing are listed and skipped.
     let skipped: Vec<&str> = u.notes.iter().map(|n| n.message.as_str()).collect();
-    assert!(skipped.iter().any(|m| m.contains("rolling_bearing_with_catalog_geometry")));
+    assert!(skipped
+        .iter()
+        .any(|m| m.contains("rolling_bearing_with_catalog_geometry")));
     assert!(skipped.iter().any(|m| m.contains("gear_casing")));
 }
 
@@ -201,9 +218,9 @@ fn missing_attributes_get_defaults_and_placeholders_are_refused_with_their_ids()
     let u = unit("missing_attributes_1.5.rexs");
     let s = &u.stages[0];
     let has = |kind: NoteKind, id: u64, attr: &str| {
-        s.notes
-            .iter()
-            .any(|n| n.kind == kind && n.component == Some(id) && n.attribute.as_deref() == Some(attr))
+        s.notes.iter().any(|n| {
+            n.kind == kind && n.component == Some(id) && n.attribute.as_deref() == Some(attr)
+        })
     };
     assert!(has(NoteKind::Default, 111, "normal_pressure_angle"));
     assert!(has(NoteKind::Default, 11, "elastic_modulus"));
@@ -228,7 +245,10 @@ fn a_zero_face_width_skips_its_stage_naming_the_component() {
         1,
     );
     let err = parse_str(&bad, Format::Xml).unwrap_err().to_string();
-    assert!(err.contains("cylindrical_gear 11") && err.contains("face_width"), "{err}");
+    assert!(
+        err.contains("cylindrical_gear 11") && err.contains("face_width"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -241,20 +261,28 @@ fn worm_stage_is_listed_and_skipped_the_cylindrical_stage_imported() {
         .iter()
         .any(|n| n.kind == NoteKind::Skipped && n.component == Some(5)));
     let listed: String = u.notes.iter().map(|n| n.message.clone()).collect();
-    assert!(listed.contains("worm_gear (id 6)") && listed.contains("worm_wheel (id 7)"), "{listed}");
+    assert!(
+        listed.contains("worm_gear (id 6)") && listed.contains("worm_wheel (id 7)"),
+        "{listed}"
+    );
     // No centre distance: the zero-backlash distance, ISO 21771 by hand.
     let h = hand([25, 61], 2.0, 20.0, 8.0, [0.25, -0.1]);
     let a = &analyses(&u)[0];
     assert!((a.pair().center_distance * 1e3 - h.a0).abs() < 1e-9);
     // No torque: T = 100 N/mm · b · d_1/2.
     let d1 = 25.0 * 2.0 / 8f64.to_radians().cos();
-    assert!((a.torque() - (100.0 * 24.0 * d1 / 2.0 * 1e-3 * 1e3).round() / 1e3).abs() < 1e-12);
+    assert!((a.torque() - (100.0 * 24.0 * d1 / 2.0).round() / 1e3).abs() < 1e-12);
 }
 
 #[test]
 fn worm_only_file_is_an_error_that_lists_what_was_skipped() {
-    let e = read_file(&data("FVA_worm_stage_1-4.rexs")).unwrap_err().to_string();
-    assert!(e.contains("no cylindrical stage") && e.contains("worm_stage 3"), "{e}");
+    let e = read_file(&data("FVA_worm_stage_1-4.rexs"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("no cylindrical stage") && e.contains("worm_stage 3"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -273,7 +301,10 @@ fn truncated_and_malformed_files_are_clear_errors() {
         1,
     );
     let e = parse_str(&bad, Format::Xml).unwrap_err().to_string();
-    assert!(e.contains("cylindrical_gear 11") && e.contains("`normal_module`") && e.contains("\"2,0\""), "{e}");
+    assert!(
+        e.contains("cylindrical_gear 11") && e.contains("`normal_module`") && e.contains("\"2,0\""),
+        "{e}"
+    );
     // A unit that is not a length.
     let bad = xml.replacen(r#"unit="mm">46.8<"#, r#"unit="inch">46.8<"#, 1);
     let e = parse_str(&bad, Format::Xml).unwrap_err().to_string();
@@ -282,8 +313,11 @@ fn truncated_and_malformed_files_are_clear_errors() {
     let bad = xml.replacen(r#"id="12" role="gear_2""#, r#"id="99" role="gear_2""#, 1);
     let e = parse_str(&bad, Format::Xml).unwrap_err().to_string();
     assert!(e.contains("component 99"), "{e}");
-    let e = parse_str(&xml.replacen(r#"version="1.5""#, r#"version="2.0""#, 1), Format::Xml)
-        .unwrap_err();
+    let e = parse_str(
+        &xml.replacen(r#"version="1.5""#, r#"version="2.0""#, 1),
+        Format::Xml,
+    )
+    .unwrap_err();
     assert!(matches!(e, RexsError::Version(_)), "{e}");
 }
 
@@ -330,7 +364,11 @@ fn public_sew_three_stage_unit() {
         let mt = mn / beta.to_radians().cos();
         let ra = [0, 1].map(|i| f64::from(z[i]) * mt / 2.0 + (1.0 + x[i]) * mn);
         let eps = h.contact_ratio(ra, a_used);
-        assert!((p.contact_ratio - eps).abs() < 1e-9, "stage {k}: {} vs {eps}", p.contact_ratio);
+        assert!(
+            (p.contact_ratio - eps).abs() < 1e-9,
+            "stage {k}: {} vs {eps}",
+            p.contact_ratio
+        );
         assert!((p.face_width * 1e3 - b).abs() < 1e-12);
         assert!((a[k].torque() - torque).abs() < 1e-9 * torque);
         torque *= f64::from(z[1]) / f64::from(z[0]);
@@ -368,10 +406,8 @@ fn public_fva_two_stage_unit_in_xml_and_json() {
 fn generated_inputs_run() {
     for name in ["spur_stage_1.5.rexs", "two_stage_1.1.rexs"] {
         let u = unit(name);
-        let text = stage_toml(&u, 1, "test").replace(
-            "[load]",
-            "[sweep]\npositions_per_cycle = 24\n\n[load]",
-        );
+        let text = stage_toml(&u, 1, "test")
+            .replace("[load]", "[sweep]\npositions_per_cycle = 24\n\n[load]");
         let a = Analysis::from_toml(&text).unwrap();
         let r = a.run().unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(r.summary.k_mesh_mean_n_per_m > 0.0);

@@ -172,16 +172,32 @@ pub(crate) fn read(
     notes: &mut Vec<Note>,
 ) -> Result<Result<GearData, Note>, RexsError> {
     let Some(z) = c.number("number_of_teeth")?.map(|v| v.0) else {
-        return Ok(Err(skipped(c, "number_of_teeth", "no number_of_teeth: the stage is not imported")));
+        return Ok(Err(skipped(
+            c,
+            "number_of_teeth",
+            "no number_of_teeth: the stage is not imported",
+        )));
     };
     if z.fract() != 0.0 || !(1.0..=10_000.0).contains(&z) {
-        return Ok(Err(skipped(c, "number_of_teeth", format!("number_of_teeth = {z} is not a number of teeth: the stage is not imported"))));
+        return Ok(Err(skipped(
+            c,
+            "number_of_teeth",
+            format!("number_of_teeth = {z} is not a number of teeth: the stage is not imported"),
+        )));
     }
     let Some(mn) = value(c, "normal_module", Quantity::Length)? else {
-        return Ok(Err(skipped(c, "normal_module", "no normal_module: the stage is not imported")));
+        return Ok(Err(skipped(
+            c,
+            "normal_module",
+            "no normal_module: the stage is not imported",
+        )));
     };
     let Some(b) = value(c, "face_width", Quantity::Length)? else {
-        return Ok(Err(skipped(c, "face_width", "no face_width: the stage is not imported")));
+        return Ok(Err(skipped(
+            c,
+            "face_width",
+            "no face_width: the stage is not imported",
+        )));
     };
     for (attr, v) in [("normal_module", mn), ("face_width", b)] {
         if v <= 0.0 {
@@ -191,7 +207,12 @@ pub(crate) fn read(
     let helix = match value(c, "helix_angle_reference_diameter", Quantity::Angle)? {
         Some(v) => v,
         None => {
-            notes.push(Note::new(NoteKind::Default, Some(c), Some("helix_angle_reference_diameter"), "no helix angle: spur (β = 0)"));
+            notes.push(Note::new(
+                NoteKind::Default,
+                Some(c),
+                Some("helix_angle_reference_diameter"),
+                "no helix angle: spur (β = 0)",
+            ));
             0.0
         }
     };
@@ -219,7 +240,11 @@ pub(crate) fn read(
         tip_relief: None,
         crowning_um: None,
         end_relief: None,
-        thickness_allowance_mm: value(c, "chordal_tooth_thickness_upper_deviation", Quantity::Length)?,
+        thickness_allowance_mm: value(
+            c,
+            "chordal_tooth_thickness_upper_deviation",
+            Quantity::Length,
+        )?,
         tolerance_series: c
             .text("tooth_thickness_deviation_tolerance_series_din_3967_1978")
             .or_else(|| c.text("din_3967_deviation_tolerance_series")),
@@ -255,7 +280,10 @@ fn flank_data(
     let rel = doc.relations_with("flank", "gear", c.id).next();
     let flanks: Vec<&Component> = ["left", "right"]
         .iter()
-        .filter_map(|r| rel.and_then(|rel| rel.role(r)).and_then(|id| doc.component(id)))
+        .filter_map(|r| {
+            rel.and_then(|rel| rel.role(r))
+                .and_then(|id| doc.component(id))
+        })
         .collect();
     let read = |f: &Component| -> Result<(Option<f64>, Option<f64>), RexsError> {
         let x = match f.number("addendum_modification_coefficient")? {
@@ -272,11 +300,21 @@ fn flank_data(
     let first = values.first().copied().unwrap_or((None, None));
     let target = flanks.first().copied().unwrap_or(c);
     let x = first.0.unwrap_or_else(|| {
-        notes.push(Note::new(NoteKind::Default, Some(target), Some("addendum_modification_coefficient"), "no profile shift: x = 0"));
+        notes.push(Note::new(
+            NoteKind::Default,
+            Some(target),
+            Some("addendum_modification_coefficient"),
+            "no profile shift: x = 0",
+        ));
         0.0
     });
     let alpha = first.1.unwrap_or_else(|| {
-        notes.push(Note::new(NoteKind::Default, Some(target), Some("normal_pressure_angle"), format!("no normal pressure angle: α_n = {DEFAULT_PRESSURE_ANGLE_DEG}°")));
+        notes.push(Note::new(
+            NoteKind::Default,
+            Some(target),
+            Some("normal_pressure_angle"),
+            format!("no normal pressure angle: α_n = {DEFAULT_PRESSURE_ANGLE_DEG}°"),
+        ));
         DEFAULT_PRESSURE_ANGLE_DEG
     });
     Ok((flanks.first().map(|f| f.id), x, alpha))
@@ -288,7 +326,9 @@ fn rack(doc: &Document, c: &Component, flank: Option<u64>) -> Result<Option<Rack
     let tool = doc.referenced(c.id, "rack_shaped_tool").or_else(|| {
         doc.relations
             .iter()
-            .filter(|r| r.kind == "manufacturing_step" && flank.is_some() && r.role("workpiece") == flank)
+            .filter(|r| {
+                r.kind == "manufacturing_step" && flank.is_some() && r.role("workpiece") == flank
+            })
             .filter_map(|r| r.role("tool").and_then(|t| doc.component(t)))
             .find(|t| t.kind == "rack_shaped_tool")
     });
@@ -298,7 +338,9 @@ fn rack(doc: &Document, c: &Component, flank: Option<u64>) -> Result<Option<Rack
     };
     Ok(Some(Rack {
         tool_addendum: ha0,
-        tool_dedendum: t.number("dedendum_coefficient_reference_profile")?.map(|v| v.0),
+        tool_dedendum: t
+            .number("dedendum_coefficient_reference_profile")?
+            .map(|v| v.0),
         tip_radius: t.number("tip_radius_factor")?.map(|v| v.0),
         id: t.id,
     }))
@@ -332,7 +374,14 @@ fn profile(
     if g.tip_diameter_mm.is_none() {
         match basic {
             Some(h) if h > 0.0 => g.addendum_coeff = h,
-            _ => notes.push(Note::new(NoteKind::Default, Some(c), Some("tip_diameter"), format!("no tip diameter or basic-profile addendum: h_a* = {DEFAULT_ADDENDUM_COEFF}"))),
+            _ => notes.push(Note::new(
+                NoteKind::Default,
+                Some(c),
+                Some("tip_diameter"),
+                format!(
+                    "no tip diameter or basic-profile addendum: h_a* = {DEFAULT_ADDENDUM_COEFF}"
+                ),
+            )),
         }
     }
     match df {
@@ -345,15 +394,28 @@ fn profile(
                 notes.push(Note::new(NoteKind::Placeholder, Some(c), Some("root_diameter"), format!("root_diameter = {df} mm gives a tip clearance c* = {cs:.4} outside [0, 1]: not used")));
             }
         }
-        Some(df) => notes.push(Note::new(NoteKind::Placeholder, Some(c), Some("root_diameter"), format!("root_diameter = {df} mm cannot be physical (not below the tip): not used"))),
+        Some(df) => notes.push(Note::new(
+            NoteKind::Placeholder,
+            Some(c),
+            Some("root_diameter"),
+            format!("root_diameter = {df} mm cannot be physical (not below the tip): not used"),
+        )),
         None => {}
     }
     if g.root_diameter_mm.is_none() {
         match &g.rack {
-            Some(r) if r.tool_addendum - g.addendum_coeff >= 0.0 && r.tool_addendum - g.addendum_coeff <= 1.0 => {
+            Some(r)
+                if r.tool_addendum - g.addendum_coeff >= 0.0
+                    && r.tool_addendum - g.addendum_coeff <= 1.0 =>
+            {
                 g.tip_clearance_coeff = r.tool_addendum - g.addendum_coeff;
             }
-            _ => notes.push(Note::new(NoteKind::Default, Some(c), Some("root_diameter"), format!("no root diameter or tool addendum: c* = {DEFAULT_TIP_CLEARANCE_COEFF}"))),
+            _ => notes.push(Note::new(
+                NoteKind::Default,
+                Some(c),
+                Some("root_diameter"),
+                format!("no root diameter or tool addendum: c* = {DEFAULT_TIP_CLEARANCE_COEFF}"),
+            )),
         }
     }
     Ok(())
@@ -377,28 +439,56 @@ fn bore(c: &Component, g: &mut GearData, notes: &mut Vec<Note>) -> Result<(), Re
 }
 
 /// E and ν of the gear's material, else of its shaft's (an integral pinion), else steel.
-fn material(doc: &Document, c: &Component, g: &mut GearData, notes: &mut Vec<Note>) -> Result<(), RexsError> {
+fn material(
+    doc: &Document,
+    c: &Component,
+    g: &mut GearData,
+    notes: &mut Vec<Note>,
+) -> Result<(), RexsError> {
     let shaft = doc
         .relations
         .iter()
         .filter(|r| r.kind == "assembly" && r.role("part") == Some(c.id))
-        .find_map(|r| r.role("assembly").and_then(|a| doc.component(a)).filter(|a| a.kind == "shaft"));
+        .find_map(|r| {
+            r.role("assembly")
+                .and_then(|a| doc.component(a))
+                .filter(|a| a.kind == "shaft")
+        });
     let m = doc
         .referenced(c.id, "material")
         .map(|m| (m, ""))
-        .or_else(|| shaft.and_then(|s| doc.referenced(s.id, "material")).map(|m| (m, " (the material of its shaft)")));
+        .or_else(|| {
+            shaft
+                .and_then(|s| doc.referenced(s.id, "material"))
+                .map(|m| (m, " (the material of its shaft)"))
+        });
     let Some((m, via)) = m else {
-        notes.push(Note::new(NoteKind::Default, Some(c), Some("elastic_modulus"), format!("no material: steel, E = {DEFAULT_E_MPA} MPa, ν = {DEFAULT_POISSON}")));
+        notes.push(Note::new(
+            NoteKind::Default,
+            Some(c),
+            Some("elastic_modulus"),
+            format!("no material: steel, E = {DEFAULT_E_MPA} MPa, ν = {DEFAULT_POISSON}"),
+        ));
         return Ok(());
     };
     g.material = Some(format!("{}{via}", m.label()));
     match value(m, "elastic_modulus", Quantity::Stress)? {
         Some(e) => g.youngs_modulus_mpa = e,
-        None => notes.push(Note::new(NoteKind::Default, Some(m), Some("elastic_modulus"), format!("no elastic_modulus: E = {DEFAULT_E_MPA} MPa"))),
+        None => notes.push(Note::new(
+            NoteKind::Default,
+            Some(m),
+            Some("elastic_modulus"),
+            format!("no elastic_modulus: E = {DEFAULT_E_MPA} MPa"),
+        )),
     }
     match m.number("poisson_ratio")? {
         Some((v, _)) => g.poisson_ratio = v,
-        None => notes.push(Note::new(NoteKind::Default, Some(m), Some("poisson_ratio"), format!("no poisson_ratio: ν = {DEFAULT_POISSON}"))),
+        None => notes.push(Note::new(
+            NoteKind::Default,
+            Some(m),
+            Some("poisson_ratio"),
+            format!("no poisson_ratio: ν = {DEFAULT_POISSON}"),
+        )),
     }
     Ok(())
 }
@@ -412,19 +502,39 @@ fn mean_pair(a: Option<f64>, b: Option<f64>) -> Option<(f64, bool)> {
 }
 
 /// Tip relief, helix crowning and end reliefs referenced from the flank.
-fn modifications(doc: &Document, f: &Component, g: &mut GearData, notes: &mut Vec<Note>) -> Result<(), RexsError> {
+fn modifications(
+    doc: &Document,
+    f: &Component,
+    g: &mut GearData,
+    notes: &mut Vec<Note>,
+) -> Result<(), RexsError> {
     if let Some(t) = doc.referenced(f.id, "tip_relief") {
         let depth = value(t, "tip_relief_depth", Quantity::Length)?;
-        let radial = match (value(t, "tip_relief_datum_diameter", Quantity::Length)?, g.tip_diameter_mm) {
+        let radial = match (
+            value(t, "tip_relief_datum_diameter", Quantity::Length)?,
+            g.tip_diameter_mm,
+        ) {
             (Some(dc), da) => Some((da.unwrap_or_else(|| g.model_tip_diameter_mm()) - dc) / 2.0),
             _ => None,
         };
-        let length = radial.map(|l| (l, "radial")).or(value(t, "tip_relief_datum_length", Quantity::Length)?.map(|l| (l, "line_of_action")));
+        let length = radial.map(|l| (l, "radial")).or(value(
+            t,
+            "tip_relief_datum_length",
+            Quantity::Length,
+        )?
+        .map(|l| (l, "line_of_action")));
         let shape = match t.text("shape_of_relief").as_deref() {
             None | Some("linear") => "linear",
-            Some(s) if s.contains("arc") || s.contains("parab") || s.contains("progressive") => "parabolic",
+            Some(s) if s.contains("arc") || s.contains("parab") || s.contains("progressive") => {
+                "parabolic"
+            }
             Some(s) => {
-                notes.push(Note::new(NoteKind::Info, Some(t), Some("shape_of_relief"), format!("shape `{s}` read as linear")));
+                notes.push(Note::new(
+                    NoteKind::Info,
+                    Some(t),
+                    Some("shape_of_relief"),
+                    format!("shape `{s}` read as linear"),
+                ));
                 "linear"
             }
         };
@@ -451,12 +561,24 @@ fn modifications(doc: &Document, f: &Component, g: &mut GearData, notes: &mut Ve
     let other = doc.referenced(f.id, "end_relief_non_datum_face");
     if datum.is_some() || other.is_some() {
         let depth = mean_pair(
-            datum.map(|d| value(d, "end_relief_depth_datum_face", Quantity::Length)).transpose()?.flatten(),
-            other.map(|d| value(d, "end_relief_depth_non_datum_face", Quantity::Length)).transpose()?.flatten(),
+            datum
+                .map(|d| value(d, "end_relief_depth_datum_face", Quantity::Length))
+                .transpose()?
+                .flatten(),
+            other
+                .map(|d| value(d, "end_relief_depth_non_datum_face", Quantity::Length))
+                .transpose()?
+                .flatten(),
         );
         let length = mean_pair(
-            datum.map(|d| value(d, "end_relief_length_datum_face", Quantity::Length)).transpose()?.flatten(),
-            other.map(|d| value(d, "end_relief_length_non_datum_face", Quantity::Length)).transpose()?.flatten(),
+            datum
+                .map(|d| value(d, "end_relief_length_datum_face", Quantity::Length))
+                .transpose()?
+                .flatten(),
+            other
+                .map(|d| value(d, "end_relief_length_non_datum_face", Quantity::Length))
+                .transpose()?
+                .flatten(),
         );
         let c = datum.or(other);
         match (depth, length) {
@@ -464,9 +586,17 @@ fn modifications(doc: &Document, f: &Component, g: &mut GearData, notes: &mut Ve
                 if u1 || u2 {
                     notes.push(Note::new(NoteKind::Info, c, None, "gearmesh's end relief is the same at both face ends: the mean of the two is used"));
                 }
-                g.end_relief = Some(EndRelief { amplitude_um: d * 1e3, length_mm: l });
+                g.end_relief = Some(EndRelief {
+                    amplitude_um: d * 1e3,
+                    length_mm: l,
+                });
             }
-            _ => notes.push(Note::new(NoteKind::Placeholder, c, Some("end_relief_depth_datum_face"), "an end relief without a positive depth and length: not used")),
+            _ => notes.push(Note::new(
+                NoteKind::Placeholder,
+                c,
+                Some("end_relief_depth_datum_face"),
+                "an end relief without a positive depth and length: not used",
+            )),
         }
     }
     Ok(())
@@ -483,10 +613,16 @@ pub(crate) fn pair(
 ) -> Result<Result<Stage, Note>, RexsError> {
     let skip = |msg: String| Ok(Err(Note::new(NoteKind::Skipped, Some(stage), None, msg)));
     if (a.normal_module_mm - b.normal_module_mm).abs() > 1e-9 * a.normal_module_mm {
-        return skip(format!("the gears have different normal modules ({} and {} mm)", a.normal_module_mm, b.normal_module_mm));
+        return skip(format!(
+            "the gears have different normal modules ({} and {} mm)",
+            a.normal_module_mm, b.normal_module_mm
+        ));
     }
     if (a.pressure_angle_deg - b.pressure_angle_deg).abs() > 1e-9 {
-        return skip(format!("the gears have different normal pressure angles ({}° and {}°)", a.pressure_angle_deg, b.pressure_angle_deg));
+        return skip(format!(
+            "the gears have different normal pressure angles ({}° and {}°)",
+            a.pressure_angle_deg, b.pressure_angle_deg
+        ));
     }
     if (a.helix_deg + b.helix_deg).abs() > 1e-9 && !(a.helix_deg == 0.0 && b.helix_deg == 0.0) {
         return skip(format!("helix angles {}° and {}° are not equal and of opposite hand (crossed helical gears are not modelled)", a.helix_deg, b.helix_deg));
@@ -500,17 +636,29 @@ pub(crate) fn pair(
             None
         }
         None => {
-            notes.push(Note::new(NoteKind::Default, Some(stage), Some("center_distance"), "no centre distance: the zero-backlash distance"));
+            notes.push(Note::new(
+                NoteKind::Default,
+                Some(stage),
+                Some("center_distance"),
+                "no centre distance: the zero-backlash distance",
+            ));
             None
         }
     };
     let (face, offset) = face_width(stage, &pinion, &gear, &mut notes)?;
     if face <= 0.0 {
-        return Ok(Err(Note::new(NoteKind::Placeholder, Some(stage), Some("common_face_width"), "the two faces do not overlap (common face width 0): the stage is not imported")));
+        return Ok(Err(Note::new(
+            NoteKind::Placeholder,
+            Some(stage),
+            Some("common_face_width"),
+            "the two faces do not overlap (common face width 0): the stage is not imported",
+        )));
     }
     let a0 = zero_backlash_center_distance(&pinion, &gear);
     let backlash_um = match (pinion.thickness_allowance_mm, gear.thickness_allowance_mm) {
-        (Some(s1), Some(s2)) => Some(backlash_mm(&pinion, &gear, center.unwrap_or(a0).max(a0), s1, s2) * 1e3),
+        (Some(s1), Some(s2)) => {
+            Some(backlash_mm(&pinion, &gear, center.unwrap_or(a0).max(a0), s1, s2) * 1e3)
+        }
         _ => {
             if pinion.tolerance_series.is_some() || gear.tolerance_series.is_some() {
                 notes.push(Note::new(NoteKind::Info, Some(stage), Some("tooth_thickness_deviation_tolerance_series_din_3967_1978"), "a DIN 3967 tolerance series is given but not tooth-thickness allowances in mm: the series' tables are not built in, the allowances are not applied (give chordal_tooth_thickness_upper_deviation)"));
@@ -555,7 +703,12 @@ fn face_width(
         if bw > 0.0 {
             return Ok((bw, offset));
         }
-        notes.push(Note::new(NoteKind::Placeholder, Some(stage), Some("common_face_width"), format!("common_face_width = {bw} mm cannot be physical: not used")));
+        notes.push(Note::new(
+            NoteKind::Placeholder,
+            Some(stage),
+            Some("common_face_width"),
+            format!("common_face_width = {bw} mm cannot be physical: not used"),
+        ));
     }
     let (bp, bg) = (p.face_width_mm, g.face_width_mm);
     let width = match offset {
@@ -563,7 +716,17 @@ fn face_width(
         None => bp.min(bg),
     };
     if (bp - bg).abs() > 1e-12 || offset.is_some_and(|e| e.abs() > 1e-9) {
-        notes.push(Note::new(NoteKind::Info, Some(stage), Some("common_face_width"), format!("face widths {bp} and {bg} mm{}: the face width in mesh is {width} mm", offset.map(|e| format!(", face centres {e} mm apart")).unwrap_or_default())));
+        notes.push(Note::new(
+            NoteKind::Info,
+            Some(stage),
+            Some("common_face_width"),
+            format!(
+                "face widths {bp} and {bg} mm{}: the face width in mesh is {width} mm",
+                offset
+                    .map(|e| format!(", face centres {e} mm apart"))
+                    .unwrap_or_default()
+            ),
+        ));
     }
     Ok((width, offset))
 }

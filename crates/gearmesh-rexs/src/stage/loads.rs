@@ -39,46 +39,57 @@ fn shafts(doc: &Document) -> BTreeMap<u64, u64> {
         .collect()
 }
 
-/// Torques (N·m, magnitude) and speeds (rpm, magnitude) given on shafts by `components` (the
-/// model's components or a load case's).
+/// Torques (N·m, magnitude) and speeds (rpm, magnitude) by shaft id.
+#[derive(Debug, Clone, Default)]
+struct ShaftLoads {
+    torques: BTreeMap<u64, f64>,
+    speeds: BTreeMap<u64, f64>,
+}
+
+/// The torque and speed given by `components` (the model's or a load case's): the first
+/// external load with a torque (and `defines_torque` not false in the model) on the shaft it is
+/// part of, and the first shaft with a speed.
 fn seeds(
     doc: &Document,
     components: &[&Component],
-    gear_shaft: &BTreeMap<u64, u64>,
-) -> Result<(BTreeMap<u64, f64>, BTreeMap<u64, f64>), RexsError> {
-    let load_shaft: BTreeMap<u64, u64> = gear_shaft.clone();
-    let mut torques = BTreeMap::new();
-    let mut speeds = BTreeMap::new();
-    let defining: Vec<&&Component> = components
-        .iter()
-        .filter(|c| c.kind == "external_load")
-        .filter(|c| doc.component(c.id).and_then(|m| m.flag("defines_torque")) != Some(false))
-        .collect();
-    for c in defining {
-        if let (Some(t), Some(s)) = (value(c, "torque_around_u_axis", Quantity::Torque)?, load_shaft.get(&c.id)) {
-            if t != 0.0 && torques.is_empty() {
-                torques.insert(*s, t.abs());
+    part_shaft: &BTreeMap<u64, u64>,
+) -> Result<ShaftLoads, RexsError> {
+    let mut loads = ShaftLoads::default();
+    for c in components.iter().filter(|c| c.kind == "external_load") {
+        if doc.component(c.id).and_then(|m| m.flag("defines_torque")) == Some(false) {
+            continue;
+        }
+        let torque = value(c, "torque_around_u_axis", Quantity::Torque)?;
+        if let (Some(t), Some(s)) = (torque, part_shaft.get(&c.id)) {
+            if t != 0.0 && loads.torques.is_empty() {
+                loads.torques.insert(*s, t.abs());
             }
         }
     }
     for c in components.iter().filter(|c| c.kind == "shaft") {
         if let Some(n) = value(c, "rotational_speed", Quantity::Speed)? {
-            if n != 0.0 && speeds.is_empty() {
-                speeds.insert(c.id, n.abs());
+            if n != 0.0 && loads.speeds.is_empty() {
+                loads.speeds.insert(c.id, n.abs());
             }
         }
     }
-    Ok((torques, speeds))
+    Ok(loads)
 }
 
 /// Carries shaft torques and speeds through the stages until nothing changes.
-fn propagate(stages: &[Stage], gear_shaft: &BTreeMap<u64, u64>, torques: &mut BTreeMap<u64, f64>, speeds: &mut BTreeMap<u64, f64>) {
+fn propagate(stages: &[Stage], part_shaft: &BTreeMap<u64, u64>, loads: &mut ShaftLoads) {
     for _ in 0..=stages.len() {
         let mut changed = false;
         for s in stages {
-            let (Some(&sp), Some(&sg)) = (gear_shaft.get(&s.pinion.id), gear_shaft.get(&s.gear.id)) else { continue };
+            let (Some(&sp), Some(&sg)) = (part_shaft.get(&s.pinion.id), part_shaft.get(&s.gear.id))
+            else {
+                continue;
+            };
             let ratio = f64::from(s.gear.teeth) / f64::from(s.pinion.teeth);
-            for (map, up) in [(&mut *torques, ratio), (&mut *speeds, 1.0 / ratio)] {
+            for (map, up) in [
+                (&mut loads.torques, ratio),
+                (&mut loads.speeds, 1.0 / ratio),
+            ] {
                 match (map.get(&sp).copied(), map.get(&sg).copied()) {
                     (Some(v), None) => {
                         map.insert(sg, v * up);
@@ -98,59 +109,95 @@ fn propagate(stages: &[Stage], gear_shaft: &BTreeMap<u64, u64>, torques: &mut BT
     }
 }
 
-/// Sets each stage's torque, speed and load cases.
-pub(crate) fn apply(doc: &Document, stages: &mut [Stage], notes: &mut Vec<Note>) -> Result<(), RexsError> {
-    let gear_shaft = shafts(doc);
-    let all: Vec<&Component> = doc.components.values().collect();
-    let (mut t, mut n) = seeds(doc, &all, &gear_shaft)?;
-    propagate(stages, &gear_shaft, &mut t, &mut n);
-    let mut cases: Vec<(u64, BTreeMap<u64, f64>, BTreeMap<u64, f64>, Option<f64>)> = Vec::new();
+/// One load case carried through the stages.
+struct Case {
+    id: u64,
+    loads: ShaftLoads,
+    duration: Option<f64>,
+}
+
+fn cases(
+    doc: &Document,
+    stages: &[Stage],
+    part_shaft: &BTreeMap<u64, u64>,
+    model: &ShaftLoads,
+) -> Result<Vec<Case>, RexsError> {
+    let mut out = Vec::new();
     for case in &doc.load_cases {
         let comps: Vec<&Component> = case.components.iter().collect();
-        let (mut ct, mut cn) = seeds(doc, &comps, &gear_shaft)?;
+        let mut loads = seeds(doc, &comps, part_shaft)?;
         // A case without its own speed or torque keeps the model's.
-        if ct.is_empty() {
-            ct = t.clone();
+        if loads.torques.is_empty() {
+            loads.torques = model.torques.clone();
         }
-        if cn.is_empty() {
-            cn = n.clone();
+        if loads.speeds.is_empty() {
+            loads.speeds = model.speeds.clone();
         }
-        propagate(stages, &gear_shaft, &mut ct, &mut cn);
+        propagate(stages, part_shaft, &mut loads);
         let duration = case
             .components
             .iter()
             .filter(|c| c.kind == "gear_unit")
             .find_map(|c| value(c, "load_duration_fraction", Quantity::Percent).transpose())
             .transpose()?;
-        cases.push((case.id, ct, cn, duration));
+        out.push(Case {
+            id: case.id,
+            loads,
+            duration,
+        });
     }
+    Ok(out)
+}
+
+/// Sets each stage's torque, speed and load cases.
+pub(crate) fn apply(doc: &Document, stages: &mut [Stage]) -> Result<(), RexsError> {
+    let part_shaft = shafts(doc);
+    let all: Vec<&Component> = doc.components.values().collect();
+    let mut model = seeds(doc, &all, &part_shaft)?;
+    propagate(stages, &part_shaft, &mut model);
+    let cases = cases(doc, stages, &part_shaft, &model)?;
     for s in stages.iter_mut() {
-        let shaft = gear_shaft.get(&s.pinion.id);
-        s.speed_rpm = shaft.and_then(|sh| n.get(sh)).copied();
-        for (id, ct, cn, duration) in &cases {
-            match shaft.and_then(|sh| ct.get(sh)) {
+        let shaft = part_shaft.get(&s.pinion.id);
+        s.speed_rpm = shaft.and_then(|sh| model.speeds.get(sh)).copied();
+        for c in &cases {
+            match shaft.and_then(|sh| c.loads.torques.get(sh)) {
                 Some(&torque) => s.load_cases.push(LoadCaseLoad {
-                    id: *id,
+                    id: c.id,
                     torque_nm: torque,
-                    speed_rpm: shaft.and_then(|sh| cn.get(sh)).copied(),
-                    duration_percent: *duration,
+                    speed_rpm: shaft.and_then(|sh| c.loads.speeds.get(sh)).copied(),
+                    duration_percent: c.duration,
                 }),
-                None => s.notes.push(Note::new(NoteKind::Info, None, None, format!("load case {id}: no torque reaches this stage"))),
+                None => s.notes.push(Note::new(
+                    NoteKind::Info,
+                    None,
+                    None,
+                    format!("load case {}: no torque reaches this stage", c.id),
+                )),
             }
         }
-        match shaft.and_then(|sh| t.get(sh)).copied().or(s.load_cases.first().map(|c| c.torque_nm)) {
+        let torque = shaft.and_then(|sh| model.torques.get(sh)).copied();
+        match torque.or(s.load_cases.first().map(|c| c.torque_nm)) {
             Some(torque) => {
                 s.torque_nm = torque;
                 s.torque_given = true;
             }
-            None => {
-                let d1 = s.pinion.reference_diameter_mm();
-                s.torque_nm = (DEFAULT_LINE_LOAD_N_PER_MM * s.face_width_mm * d1 / 2.0 * 1e-3 * 1e3).round() / 1e3;
-                let c = doc.component(s.id);
-                s.notes.push(Note::new(NoteKind::Default, c, Some("torque_around_u_axis"), format!("no torque reaches this stage from an external load: T = {DEFAULT_LINE_LOAD_N_PER_MM} N/mm · b · d_1/2 = {} N·m on the pinion", s.torque_nm)));
-            }
+            None => default_torque(doc, s),
         }
     }
-    let _ = notes;
     Ok(())
+}
+
+/// T = w b d_1 / 2 at the default line load w, rounded to 1 mN·m.
+fn default_torque(doc: &Document, s: &mut Stage) {
+    let d1 = s.pinion.reference_diameter_mm();
+    s.torque_nm = (DEFAULT_LINE_LOAD_N_PER_MM * s.face_width_mm * d1 / 2.0).round() / 1e3;
+    s.notes.push(Note::new(
+        NoteKind::Default,
+        doc.component(s.id),
+        Some("torque_around_u_axis"),
+        format!(
+            "no torque reaches this stage from an external load: T = {DEFAULT_LINE_LOAD_N_PER_MM} N/mm · b · d_1/2 = {} N·m on the pinion",
+            s.torque_nm
+        ),
+    ));
 }

@@ -5,8 +5,8 @@
 pub mod extended;
 pub mod helical;
 mod involute;
-pub mod rounding;
 mod report;
+pub mod rounding;
 mod tooth_form;
 
 pub use helical::Helix;

@@ -25,4 +25,3 @@ pub fn rounding_allowance(
     let da0_dx = module * cos_beta * pressure_angle.sin() / aw.sin();
     Some(CENTER_DISTANCE_ROUNDING + 2.0 * SHIFT_ROUNDING * da0_dx.abs())
 }
-

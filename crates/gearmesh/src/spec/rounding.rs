@@ -23,7 +23,11 @@ pub fn settle(
         return (a, None);
     };
     let a0 = centre_base_radii(pinion, gear) / aw.cos();
-    let overlap = if gear.internal { given - a0 } else { a0 - given };
+    let overlap = if gear.internal {
+        given - a0
+    } else {
+        a0 - given
+    };
     if overlap > a0 * crate::validation::CENTER_DISTANCE_TOLERANCE && overlap <= delta {
         (Some(a0), Some(given))
     } else {
