@@ -130,12 +130,19 @@ fn summary(
     for ((name, _, a), s) in files.iter().zip(&unit.stages) {
         let p = a.pair();
         t.push_str(&format!(
-            "  {name}: z = {}/{}, m_n = {} mm, β = {}°, a = {:.4} mm, ε_α = {:.4}, ε_β = {:.4}, T_pinion = {} N·m{}\n",
+            "  {name}: z = {}/{}, m_n = {} mm, β = {}°, a = {}, ε_α = {:.4}, ε_β = {:.4}, T_pinion = {} N·m{}\n",
             s.pinion.teeth,
             s.gear.teeth,
             s.normal_module_mm,
             s.helix_angle_deg,
-            p.center_distance * 1e3,
+            match p.rounded_center_distance {
+                Some(given) => format!(
+                    "{} mm (within rounding of a0: taken as {:.6} mm)",
+                    given * 1e3,
+                    p.center_distance * 1e3
+                ),
+                None => format!("{:.4} mm", p.center_distance * 1e3),
+            },
             p.contact_ratio,
             p.helix.overlap_ratio,
             (s.torque_nm * 1e6).round() / 1e6,

@@ -33,6 +33,10 @@ pub enum RexsError {
     /// Malformed or truncated XML/JSON, or a structure that is not REXS.
     #[error("not a readable REXS file: {0}")]
     Format(String),
+    /// A readable file without a cylindrical stage gearmesh can import (worm, bevel or
+    /// planetary units): every skipped stage and component listed.
+    #[error("no cylindrical stage to import (gearmesh meshes external parallel-axis involute pairs):\n{0}")]
+    NothingToImport(String),
     /// A version outside 1.0–1.x.
     #[error("REXS version {0} is not supported (gearmesh reads REXS 1.0 to 1.5; 1.6 and 1.7 with a warning)")]
     Version(String),

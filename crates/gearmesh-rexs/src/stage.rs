@@ -183,11 +183,7 @@ impl Unit {
                 .filter(|n| n.kind != NoteKind::Info)
                 .map(|n| format!("  - {n}"))
                 .collect();
-            return Err(RexsError::Format(format!(
-                "no cylindrical stage could be imported{}{}",
-                if why.is_empty() { "" } else { ":\n" },
-                why.join("\n")
-            )));
+            return Err(RexsError::NothingToImport(why.join("\n")));
         }
         let name = doc
             .components

@@ -285,6 +285,22 @@ fn worm_only_file_is_an_error_that_lists_what_was_skipped() {
     );
 }
 
+/// The FVA planetary stage (REXS 1.1): sun–planet stages belong to a planetary stage, the
+/// planet–ring stages have a ring gear: all listed and skipped, nothing to import.
+#[test]
+fn public_planetary_unit_is_listed_and_skipped() {
+    let e = read_file(&data("FVA_Planetary_stage_-_Minus_gearing_1.1.rexs")).unwrap_err();
+    assert!(matches!(e, RexsError::NothingToImport(_)), "{e}");
+    let e = e.to_string();
+    for id in [211, 212, 213] {
+        assert!(e.contains(&format!("cylindrical_stage {id} ")), "{e}");
+    }
+    assert!(
+        e.contains("part of a planetary stage") && e.contains("ring_gear 58"),
+        "{e}"
+    );
+}
+
 #[test]
 fn truncated_and_malformed_files_are_clear_errors() {
     let xml = std::fs::read_to_string(data("spur_stage_1.5.rexs")).unwrap();

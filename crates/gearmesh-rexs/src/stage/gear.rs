@@ -70,7 +70,8 @@ pub struct GearData {
     pub teeth: u32,
     /// Normal module m_n (mm).
     pub normal_module_mm: f64,
-    /// Signed helix angle as the file states it (degrees; REXS: + right hand, − left hand).
+    /// Signed helix angle as the file states it (degrees; the sign is the hand, + read as right
+    /// hand as in DIN 3960: only a comment, the hand does not change one pair's mesh).
     pub helix_deg: f64,
     /// Normal pressure angle α_n (degrees).
     pub pressure_angle_deg: f64,
