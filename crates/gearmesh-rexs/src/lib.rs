@@ -96,6 +96,11 @@ pub fn parse_str(text: &str, format: Format) -> Result<Unit, RexsError> {
 
 /// Reads and parses a `.rexs` or `.rexsj` file.
 pub fn read_file(path: &Path) -> Result<Unit, RexsError> {
+    if path.extension().is_some_and(|e| e == "rexsz") {
+        return Err(RexsError::Format(
+            "a .rexsz file is a zip archive of a REXS file: unzip it and import the .rexs or .rexsj inside".into(),
+        ));
+    }
     let text = std::fs::read_to_string(path).map_err(|e| RexsError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
