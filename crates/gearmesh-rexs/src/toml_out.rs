@@ -30,7 +30,19 @@ pub fn stage_toml(unit: &Unit, k: usize, source: &str) -> String {
     gear(&mut t, "pinion", &s.pinion);
     gear(&mut t, "gear", &s.gear);
     load(&mut t, s);
+    defaults(&mut t);
     t
+}
+
+fn defaults(t: &mut String) {
+    let _ = writeln!(
+        t,
+        "\n# Every other key keeps its default (`gearmesh example` lists them all), e.g."
+    );
+    let _ = writeln!(t, "# [model]");
+    let _ = writeln!(t, "# fidelity = \"high\"   # Weber contact, generated tooth form (then the [*.rack] tables above apply)");
+    let _ = writeln!(t, "# [sweep]");
+    let _ = writeln!(t, "# positions_per_cycle = 360");
 }
 
 fn header(t: &mut String, unit: &Unit, k: usize, source: &str) {
