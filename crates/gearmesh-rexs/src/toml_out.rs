@@ -16,6 +16,9 @@ fn num(v: f64) -> String {
     }
 }
 
+/// Most values of a gearmesh `[study]` (docs/input.md §1).
+pub const MAX_STUDY_VALUES: usize = 16;
+
 /// The file name of stage `k` (1-based) in the output folder.
 pub fn stage_file_name(k: usize, stage: &Stage) -> String {
     format!("stage{k}_rexs{}.toml", stage.id)
@@ -272,7 +275,7 @@ fn load(t: &mut String, s: &Stage) {
     let mut torques: Vec<f64> = Vec::new();
     for c in &s.load_cases {
         let v = (c.torque_nm * 1e9).round() / 1e9;
-        if v > 0.0 && !torques.contains(&v) && torques.len() < 16 {
+        if v > 0.0 && !torques.contains(&v) && torques.len() < MAX_STUDY_VALUES {
             torques.push(v);
         }
     }

@@ -175,6 +175,21 @@ pub(crate) fn apply(doc: &Document, stages: &mut [Stage]) -> Result<(), RexsErro
                 )),
             }
         }
+        let mut distinct: Vec<f64> = s.load_cases.iter().map(|c| c.torque_nm).collect();
+        distinct.sort_by(f64::total_cmp);
+        distinct.dedup();
+        if distinct.len() > crate::toml_out::MAX_STUDY_VALUES {
+            s.notes.push(Note::new(
+                NoteKind::Info,
+                None,
+                None,
+                format!(
+                    "the load spectrum has {} distinct torques at this stage; the [study] takes the first {} load cases' torques (gearmesh's limit of a study)",
+                    distinct.len(),
+                    crate::toml_out::MAX_STUDY_VALUES
+                ),
+            ));
+        }
         let torque = shaft.and_then(|sh| model.torques.get(sh)).copied();
         match torque.or(s.load_cases.first().map(|c| c.torque_nm)) {
             Some(torque) => {
