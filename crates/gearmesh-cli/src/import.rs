@@ -1,6 +1,6 @@
 //! `gearmesh import UNIT.rexs -o DIR`: one commented gearmesh input per cylindrical stage of a
 //! REXS file (the mapping is `gearmesh-rexs`, docs/rexs.md), written into `DIR` by the rules of
-//! the output folder (docs/input.md §5, [`crate::output_dir`]). Every generated input is
+//! the output folder (docs/input.md §5, [`gearmesh_report::output_dir`]). Every generated input is
 //! validated by the engine before anything is written: a file that cannot be imported, or a
 //! stage gearmesh cannot model, exits 2 and writes nothing.
 
@@ -11,8 +11,8 @@ use anyhow::Context;
 use gearmesh::Analysis;
 use gearmesh_rexs::toml_out::{stage_file_name, stage_toml};
 
-use crate::output_dir::Staging;
 use crate::Failure;
+use gearmesh_report::output_dir::Staging;
 
 /// The command named in the manifest and lock of an import folder.
 const COMMAND: &str = "gearmesh import";
@@ -76,7 +76,7 @@ pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
         eprintln!("warning: {n}");
     }
     if !args.quiet {
-        crate::cli::print(out, &summary(&unit, &files, &args.out))?;
+        crate::term::print(out, &summary(&unit, &files, &args.out))?;
         for s in &unit.stages {
             for n in &s.notes {
                 eprintln!("{n}");
