@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use gearmesh::Analysis;
-use gearmesh_rexs::toml_out::{stage_file_name, stage_toml};
+use gearmesh_rexs::toml_out::{notes_text, stage_file_name, stage_toml};
 
 use crate::Failure;
 use gearmesh_report::output_dir::Staging;
@@ -84,35 +84,6 @@ pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
         }
     }
     Ok(())
-}
-
-/// Every note of the import, file-level first, then per stage.
-fn notes_text(unit: &gearmesh_rexs::Unit, source: &str) -> String {
-    let mut t = format!(
-        "gearmesh import of {source} (REXS {}{})\n\n",
-        unit.version,
-        if unit.application.is_empty() {
-            String::new()
-        } else {
-            format!(", written by {}", unit.application)
-        }
-    );
-    for n in &unit.notes {
-        t.push_str(&format!("{n}\n"));
-    }
-    for (k, s) in unit.stages.iter().enumerate() {
-        t.push_str(&format!(
-            "\nstage {} ({}): cylindrical_stage {} \"{}\"\n",
-            k + 1,
-            stage_file_name(k + 1, s),
-            s.id,
-            s.name
-        ));
-        for n in &s.notes {
-            t.push_str(&format!("  {n}\n"));
-        }
-    }
-    t
 }
 
 /// One line per stage: file, teeth, module, helix, centre distance, contact ratios, torque.

@@ -328,3 +328,32 @@ fn load(t: &mut String, s: &Stage) {
         }
     }
 }
+
+/// Every note of the import (`import_notes.txt`), file-level first, then per stage.
+pub fn notes_text(unit: &Unit, source: &str) -> String {
+    let mut t = format!(
+        "gearmesh import of {source} (REXS {}{})\n\n",
+        unit.version,
+        if unit.application.is_empty() {
+            String::new()
+        } else {
+            format!(", written by {}", unit.application)
+        }
+    );
+    for n in &unit.notes {
+        t.push_str(&format!("{n}\n"));
+    }
+    for (k, s) in unit.stages.iter().enumerate() {
+        t.push_str(&format!(
+            "\nstage {} ({}): cylindrical_stage {} \"{}\"\n",
+            k + 1,
+            stage_file_name(k + 1, s),
+            s.id,
+            s.name
+        ));
+        for n in &s.notes {
+            t.push_str(&format!("  {n}\n"));
+        }
+    }
+    t
+}
