@@ -10,6 +10,7 @@
 pub mod check;
 pub mod cli;
 pub mod example;
+pub mod import;
 pub mod run;
 pub mod term;
 
