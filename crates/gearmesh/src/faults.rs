@@ -3,8 +3,8 @@
 //! modification applied to the contacts of that tooth only, from compliances prepared once as
 //! functions of s (Chebyshev interpolants, like the healthy ones), never per position.
 
+use crate::contact::ToothCompliance;
 use crate::geometry::{GearPair, Side};
-use crate::model::ToothCompliance;
 use crate::numerics::chebyshev::VectorChebyshev;
 use crate::numerics::quadrature::{AdaptiveGaussKronrod, GradedGaussLegendre, Integrator};
 use crate::stiffness::beam::BeamCompliance;

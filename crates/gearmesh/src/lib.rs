@@ -39,6 +39,7 @@
 //! - e ≥ 0 is material removed; NSTE and LSTE are positive when the driven gear lags.
 
 pub mod analysis;
+pub mod contact;
 pub mod deviations;
 pub mod driver;
 pub mod dynamics;

@@ -7,7 +7,7 @@ use crate::geometry::extended::{approaching_corner, involute_start_roll, leaving
 use crate::geometry::{GearPair, Side};
 use crate::numerics::chebyshev::VectorChebyshev;
 use crate::numerics::quadrature::{AdaptiveGaussKronrod, GradedGaussLegendre};
-use crate::solver::{ContactVec, Problem, Solution, SolveError, SolverOptions, StopReason};
+use crate::solver::{ContactVec, Solution, SolveError, SolverOptions, StopReason, Strategy};
 use crate::stiffness::beam::BeamCompliance;
 use crate::stiffness::coupling::{
     adjacent_pair_coupling, CouplingCoefficients, CouplingSide, ToothLoad,
@@ -17,7 +17,7 @@ use crate::stiffness::generated::tooth_beam_compliance;
 use crate::stiffness::hertz::{ContactModel, Law, PowerLaw, WeberLaw};
 use smallvec::SmallVec;
 
-mod slice_solver;
+mod position;
 mod slicing;
 pub use slicing::{chain_compliance, FaceSlicing};
 
@@ -104,21 +104,7 @@ impl ModelSettings {
 
 pub use crate::problems::Warning;
 
-/// Compliances of one tooth at one contact point (m/N).
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
-pub struct ToothCompliance {
-    /// Bending, shear, axial.
-    pub beam: BeamCompliance,
-    /// Fillet-foundation, Eq. (5).
-    pub fillet: f64,
-}
-
-impl ToothCompliance {
-    /// Beam plus fillet.
-    pub fn total(&self) -> f64 {
-        self.beam.total() + self.fillet
-    }
-}
+pub use crate::contact::ToothCompliance;
 
 /// Bending, shear, axial and fillet compliance of one gear's tooth along s.
 type ToothInterpolant = VectorChebyshev<4>;
@@ -303,6 +289,8 @@ impl PreparedPair {
                 &out.contact,
                 settings.slice_coupling,
             )));
+            // Tens of contacts: the primal–dual active set (docs/model.md §22.3).
+            out.solver.strategy = Strategy::PrimalDual;
         }
         if settings.coupling && settings.evaluation == Evaluation::Interpolated {
             let (lo, hi) = (domain.0, domain.1 - out.pair.base_pitch);
@@ -374,135 +362,6 @@ impl PreparedPair {
     /// The prepared faults, None for a healthy pair.
     pub fn faults(&self) -> Option<&PreparedFaults> {
         self.faults.as_deref()
-    }
-
-    /// The per-tooth fault step (docs/model.md §19) on the contacts of a position: cracked teeth get
-    /// their prepared compliances; a spall narrows the contact (beam compliances of both teeth
-    /// × W/(W − w_s), the contact law over W − w_s) or, across the whole face with a depth, adds that gap; a
-    /// broken tooth drops the contacts its remaining height does not reach. None when no contact
-    /// of the position is on a faulty tooth (the healthy path is then used unchanged).
-    fn apply_faults(
-        &self,
-        pairs: &mut [PairResult],
-        geometry_laws: &[Law],
-    ) -> Option<FaultedContacts> {
-        let faults = self.faults.as_deref()?;
-        let w = self.pair.face_width;
-        let mut changed = false;
-        let mut laws: ContactVec<Law> = ContactVec::from_slice(geometry_laws);
-        let mut reachable: ContactVec<bool> = smallvec::smallvec![true; pairs.len()];
-        for (k, pr) in pairs.iter_mut().enumerate() {
-            let mut lost = 0.0_f64;
-            for side in [Side::Pinion, Side::Gear] {
-                let tooth = match side {
-                    Side::Pinion => pr.pinion_tooth,
-                    Side::Gear => pr.gear_tooth,
-                };
-                let s_side = pr.s_on(side);
-                let tc = match side {
-                    Side::Pinion => &mut pr.pinion,
-                    Side::Gear => &mut pr.gear,
-                };
-                if let Some(c) = faults.compliance(&self.pair, side, tooth, s_side, *tc) {
-                    *tc = c;
-                    changed = true;
-                }
-                let effect = faults.surface(&self.pair, side, tooth, s_side, None);
-                if effect.is_none() {
-                    continue;
-                }
-                changed = true;
-                lost = lost.max(effect.lost_width);
-                let gap = effect.gap;
-                match side {
-                    Side::Pinion => pr.deviation_pinion += gap,
-                    Side::Gear => pr.deviation_gear += gap,
-                }
-                reachable[k] &= effect.reachable;
-            }
-            if lost > 0.0 {
-                // The face slices opposite the spall carry nothing on either tooth: both teeth
-                // and the contact work on W − w_s.
-                let scale = w / (w - lost);
-                for tc in [&mut pr.pinion, &mut pr.gear] {
-                    tc.beam.bending *= scale;
-                    tc.beam.shear *= scale;
-                    tc.beam.axial *= scale;
-                }
-                laws[k] = self.law_at(pr.s, w - lost).scaled(pr.lever());
-            }
-        }
-        changed.then(|| FaultedContacts {
-            compliance: pairs
-                .iter()
-                .map(|pr| pr.lever().powi(2) * (pr.pinion.total() + pr.gear.total()))
-                .collect(),
-            laws,
-            reachable,
-        })
-    }
-
-    /// The equilibrium of a position with faulty contacts: contacts out of reach are left out
-    /// of the problem (their coupling rows and columns with them) and reported unloaded.
-    fn solve_faulted(
-        &self,
-        geometry: &MeshGeometry,
-        mut pairs: ContactVec<PairResult>,
-        fc: FaultedContacts,
-        force: f64,
-    ) -> Result<PositionResult, SolveError> {
-        let n = pairs.len();
-        let keep: ContactVec<usize> = (0..n).filter(|&k| fc.reachable[k]).collect();
-        let m = keep.len();
-        if m == 0 {
-            return Err(SolveError::Invalid(
-                "no tooth can touch at this position (a broken tooth's remaining height does not reach the contact)",
-            ));
-        }
-        let compliance: ContactVec<f64> = keep.iter().map(|&k| fc.compliance[k]).collect();
-        let deviation: ContactVec<f64> = keep.iter().map(|&k| pairs[k].deviation()).collect();
-        let laws: ContactVec<Law> = keep.iter().map(|&k| fc.laws[k]).collect();
-        let mut coupling: SmallVec<[f64; 36]> = smallvec::smallvec![0.0; m * m];
-        for (i, &ki) in keep.iter().enumerate() {
-            for (j, &kj) in keep.iter().enumerate() {
-                coupling[i * m + j] = geometry.coupling[ki * n + kj];
-            }
-        }
-        let problem = Problem {
-            compliance: &compliance,
-            coupling: &coupling,
-            deviation: &deviation,
-            laws: &laws,
-            force,
-        };
-        let sol = problem.solve_with(&self.solver)?;
-        let nste = deviation.iter().fold(f64::INFINITY, |a, &e| a.min(e));
-        for (k, pr) in pairs.iter_mut().enumerate() {
-            pr.force = 0.0;
-            pr.load_share = 0.0;
-            pr.loaded = false;
-            (pr.contact_deflection, pr.contact_compliance) = fc.laws[k].deflection_and_secant(0.0);
-        }
-        for (i, &k) in keep.iter().enumerate() {
-            let pr = &mut pairs[k];
-            let f = sol.forces[i];
-            pr.force = f;
-            pr.load_share = f / force;
-            pr.loaded = sol.loaded[i];
-            (pr.contact_deflection, pr.contact_compliance) = fc.laws[k].deflection_and_secant(f);
-        }
-        Ok(PositionResult {
-            theta_loc: geometry.theta_loc,
-            n_pairs: n,
-            pairs,
-            nste,
-            lste: sol.lste,
-            k_mesh: force / (sol.lste - nste),
-            loaded_pairs: sol.loaded_count(),
-            newton_iterations: sol.newton_iterations,
-            residual: sol.residual,
-            stop: sol.stop,
-        })
     }
 
     fn collect_warnings(&self) -> Vec<Warning> {
@@ -1062,7 +921,8 @@ impl PreparedPair {
     }
 
     /// [`Self::solve_geometry`] into a reused result (the sweep's hot path: no copy of the
-    /// contacts beyond the one from the geometry).
+    /// contacts beyond the one from the geometry). The one position pipeline of docs/model.md
+    /// §22.0: the contacts built once, the fault transforms, one solve, one write-back.
     pub fn solve_geometry_into(
         &self,
         geometry: &MeshGeometry,
@@ -1071,53 +931,18 @@ impl PreparedPair {
         force: f64,
         out: &mut PositionResult,
     ) -> Result<(), SolveError> {
-        if self.slicing.is_some() {
-            return self.solve_sliced_into(geometry, position, deviations, force, out);
-        }
-        self.contacts_into(geometry, position, deviations, &mut out.pairs);
-        if let Some(fc) = self.apply_faults(&mut out.pairs, &geometry.laws) {
-            let pairs = std::mem::take(&mut out.pairs);
-            *out = self.solve_faulted(geometry, pairs, fc, force)?;
-            return Ok(());
-        }
-        let pairs = &mut out.pairs;
-        let n = pairs.len();
-        let deviation: ContactVec<f64> = pairs.iter().map(PairResult::deviation).collect();
-        let problem = Problem {
-            compliance: &geometry.compliance,
-            coupling: &geometry.coupling,
-            deviation: &deviation,
-            laws: &geometry.laws,
-            force,
+        let cracked;
+        let geometry = match self.cracked_slices(geometry, position) {
+            Some(g) => {
+                cracked = g;
+                &cracked
+            }
+            None => geometry,
         };
-        let sol = problem.solve_with(&self.solver)?;
-        debug_assert_eq!(n, geometry.laws.len());
-        apply_forces(pairs, &geometry.laws, &sol, force);
-        let loaded = sol.loaded_count();
-        out.set_totals(geometry.theta_loc, &deviation, &sol, force, loaded);
-        Ok(())
+        self.contacts_into(geometry, position, deviations, &mut out.pairs);
+        let set = self.fault_transform(geometry, &mut out.pairs);
+        self.solve_contacts(&set, geometry.theta_loc, force, out)
     }
-}
-
-/// Writes a solution into the contacts of a position: force, load share, loaded, and the contact
-/// deflection (the solver's) and secant compliance of each contact's law.
-pub(crate) fn apply_forces(pairs: &mut [PairResult], laws: &[Law], sol: &Solution, force: f64) {
-    for (k, pr) in pairs.iter_mut().enumerate() {
-        let f = sol.forces[k];
-        pr.force = f;
-        pr.load_share = f / force;
-        pr.loaded = sol.loaded[k];
-        pr.contact_deflection = sol.deflections[k];
-        pr.contact_compliance =
-            crate::stiffness::hertz::ContactLaw::secant_from(&laws[k], f, sol.deflections[k]);
-    }
-}
-
-/// The contacts of a position after the fault step: compliances, laws and reach.
-struct FaultedContacts {
-    compliance: ContactVec<f64>,
-    laws: ContactVec<Law>,
-    reachable: ContactVec<bool>,
 }
 
 /// Finest grid (positions per cycle) that [`PreparedPair::cache_grid`] keeps (~1.3 kB each).

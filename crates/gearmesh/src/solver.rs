@@ -5,8 +5,12 @@
 //! e_i + Σ_j C_ij F_j ≥ δ; Σ F_i = F. Any number of contacts: the compliance matrix is n × n.
 //! One contact is a closed form, two a bracketed one-dimensional Newton solve; more use an active
 //! set around a damped Newton method whose unknowns are the contact deflections z_i = δ_h,i(F_i)
-//! (so an infinite slope of the law at F = 0 never enters the Jacobian: ∂(residual)/∂z_i ≥ 1),
-//! with an exhaustive search over the active sets as a safeguard for small n.
+//! (so an infinite slope of the law at F = 0 never enters the Jacobian: ∂(residual)/∂z_i ≥ 1).
+//! Two [`Strategy`]s change the active set (docs/model.md §18, §22.3): one contact at a time with
+//! an exhaustive search over the sets as a safeguard for small n (the unsliced mesh), or the
+//! primal–dual active-set method of Hintermüller, Ito & Kunisch (SIAM J. Optim. 13 (2002)
+//! 865–888) for the tens of contacts of a sliced face. Both share the validation, the
+//! equalities' Newton solve, the violation check and the finish step.
 //!
 //! The contact law enters only through [`ContactLaw`]: the solver has no special cases of it.
 
@@ -40,9 +44,28 @@ type Matrix = SmallVec<[f64; (INLINE_CONTACTS + 1) * (INLINE_CONTACTS + 1)]>;
 /// digit, loose enough to be reached from every start in double precision.
 pub const SOLVE_TOLERANCE: f64 = 1e-12;
 
+/// How the active set changes with more than two contacts (docs/model.md §18, §22.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Strategy {
+    /// The single worst violation changes per step; the equalities' line search accepts a step
+    /// when the largest scaled residual falls; every active set is tried as a safeguard up to
+    /// [`SolverOptions::exhaustive_limit`] contacts. For the few contacts of an unsliced mesh.
+    #[default]
+    SingleChange,
+    /// Primal–dual active set (Hintermüller, Ito & Kunisch 2002): every contact with a negative
+    /// force leaves and every open contact that overlaps enters at once, the single worst change
+    /// when a set repeats; Armijo line search on the sum of squared scaled residuals, for which
+    /// Newton's direction is a descent direction (Nocedal & Wright, *Numerical Optimization*,
+    /// 2nd ed., §11.2). For the tens of contacts of a sliced face, where one change at a time
+    /// and a max-norm line search stall.
+    PrimalDual,
+}
+
 /// Limits of the equilibrium solve (named, with the defaults the engine uses).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverOptions {
+    /// How the active set changes with more than two contacts.
+    pub strategy: Strategy,
     /// Scaled residual to reach ([`SOLVE_TOLERANCE`]).
     pub tolerance: f64,
     /// Newton iterations per active set (100: the damped Newton converges quadratically in
@@ -60,6 +83,7 @@ pub struct SolverOptions {
 impl Default for SolverOptions {
     fn default() -> Self {
         Self {
+            strategy: Strategy::SingleChange,
             tolerance: SOLVE_TOLERANCE,
             max_newton_iterations: 100,
             max_bracket_iterations: 200,
@@ -255,9 +279,16 @@ impl<L: ContactLaw> Problem<'_, L> {
                 };
                 let deflections = [h1, h2];
                 self.validate(&deflections)?;
+                // The closed form, else one change at a time (two contacts have four sets).
                 match self.solve_two(options, &deflections) {
                     Some(sol) => Ok(sol),
-                    None => self.general(options, &deflections),
+                    None => self.general(
+                        &SolverOptions {
+                            strategy: Strategy::SingleChange,
+                            ..*options
+                        },
+                        &deflections,
+                    ),
                 }
             }
             _ => {
@@ -407,13 +438,9 @@ impl<L: ContactLaw> Problem<'_, L> {
         }
     }
 
-    /// Residuals, forces, dF/dz and the scaled norm at the deflections z (δ last).
-    fn residuals(
-        &self,
-        idx: &[usize],
-        z: &[f64],
-        scale: f64,
-    ) -> (ContactVec<f64>, ContactVec<f64>, ContactVec<f64>, f64) {
+    /// Residuals, forces, dF/dz, the largest scaled residual and the sum of squared scaled
+    /// residuals at the deflections z (δ last).
+    fn residuals(&self, idx: &[usize], z: &[f64], scale: f64) -> Residuals {
         let m = idx.len();
         let mut f: ContactVec<f64> = smallvec::smallvec![0.0; m];
         let mut df: ContactVec<f64> = smallvec::smallvec![0.0; m];
@@ -421,7 +448,7 @@ impl<L: ContactLaw> Problem<'_, L> {
             (f[k], df[k]) = self.laws[i].force(z[k]);
         }
         let mut r: ContactVec<f64> = smallvec::smallvec![0.0; m + 1];
-        let mut norm = 0.0_f64;
+        let (mut max, mut squares) = (0.0_f64, 0.0);
         let mut total = 0.0;
         let dscale = scale + z[m].abs();
         for (k, &i) in idx.iter().enumerate() {
@@ -432,16 +459,25 @@ impl<L: ContactLaw> Problem<'_, L> {
                 }
             }
             r[k] = v;
-            norm = norm.max(v.abs() / dscale);
+            max = max.max(v.abs() / dscale);
+            squares += (v / dscale).powi(2);
             total += f[k];
         }
         r[m] = total - self.force;
-        norm = norm.max(r[m].abs() / self.force);
-        (r, f, df, norm)
+        max = max.max(r[m].abs() / self.force);
+        squares += (r[m] / self.force).powi(2);
+        Residuals {
+            r,
+            f,
+            df,
+            max,
+            squares,
+        }
     }
 
     /// Solves the equalities of the active set `set` (loaded contacts) by damped Newton in the
-    /// contact deflections z_i, starting from the secant-linear solution seeded by `f0`.
+    /// contact deflections z_i, starting from the secant-linear solution seeded by `f0`; the
+    /// line search of `strategy` (Armijo on the largest or on the squared residuals).
     fn solve_equalities(
         &self,
         set: &[bool],
@@ -463,30 +499,30 @@ impl<L: ContactLaw> Problem<'_, L> {
             z[k] = self.laws[i].deflection(fk.abs()).copysign(fk);
         }
         z[m] = guess[m];
-        let (mut r, mut f, mut df, mut norm) = self.residuals(&idx, &z, scale);
+        let mut at = self.residuals(&idx, &z, scale);
         let mut iterations = 0;
-        while norm > options.tolerance && iterations < options.max_newton_iterations {
+        while at.max > options.tolerance && iterations < options.max_newton_iterations {
             iterations += 1;
             let mut jac: Matrix = smallvec::smallvec![0.0; dim * dim];
             for (k, &i) in idx.iter().enumerate() {
                 for (l, &j) in idx.iter().enumerate() {
                     jac[k * dim + l] = if k == l {
-                        self.compliance[i] * df[l] + 1.0
+                        self.compliance[i] * at.df[l] + 1.0
                     } else {
-                        self.c(i, j) * df[l]
+                        self.c(i, j) * at.df[l]
                     };
                 }
                 jac[k * dim + m] = -1.0;
-                jac[m * dim + k] = df[k];
+                jac[m * dim + k] = at.df[k];
             }
-            let mut step: ContactVec<f64> = r.iter().map(|v| -v).collect();
+            let mut step: ContactVec<f64> = at.r.iter().map(|v| -v).collect();
             if !solve_flat(&mut jac, &mut step, dim) {
                 // Singular Jacobian (every z at 0): nudge the z up and retry.
                 for (k, &i) in idx.iter().enumerate() {
                     let nudge = self.laws[i].deflection(self.force / m as f64) * 1e-3;
                     z[k] = z[k].abs().max(nudge);
                 }
-                (r, f, df, norm) = self.residuals(&idx, &z, scale);
+                at = self.residuals(&idx, &z, scale);
                 continue;
             }
             let mut t = 1.0;
@@ -494,9 +530,17 @@ impl<L: ContactLaw> Problem<'_, L> {
             for _ in 0..60 {
                 let trial: ContactVec<f64> =
                     z.iter().zip(&step).map(|(zk, sk)| zk + t * sk).collect();
-                let (rt, ft, dft, nt) = self.residuals(&idx, &trial, scale);
-                if nt.is_finite() && (nt < norm * (1.0 - 1e-4 * t) || nt <= options.tolerance) {
-                    (z, r, f, df, norm) = (trial, rt, ft, dft, nt);
+                let next = self.residuals(&idx, &trial, scale);
+                let descent = match options.strategy {
+                    Strategy::SingleChange => {
+                        next.max.is_finite() && next.max < at.max * (1.0 - 1e-4 * t)
+                    }
+                    Strategy::PrimalDual => {
+                        next.squares.is_finite() && next.squares <= at.squares * (1.0 - 2e-4 * t)
+                    }
+                };
+                if descent || (next.squares.is_finite() && next.max <= options.tolerance) {
+                    (z, at) = (trial, next);
                     accepted = true;
                     break;
                 }
@@ -508,42 +552,48 @@ impl<L: ContactLaw> Problem<'_, L> {
         }
         let mut forces: ContactVec<f64> = smallvec::smallvec![0.0; self.len()];
         for (k, &i) in idx.iter().enumerate() {
-            forces[i] = f[k];
+            forces[i] = at.f[k];
         }
         Some(Equalities {
             forces,
             lste: z[m],
             iterations,
-            residual: norm,
+            residual: at.max,
         })
     }
 
-    /// Checks the complementarity conditions of a candidate; returns the worst violation
-    /// (scaled), or None when they hold: loaded forces ≥ 0, open gaps ≥ δ.
+    /// Checks the complementarity conditions of a candidate: loaded forces ≥ 0, open gaps ≥ δ.
+    /// Returns the worst violation (scaled), or None when they hold; with `flip`, every violated
+    /// contact is toggled in it (the primal–dual step).
     fn violation(
         &self,
         scale: f64,
         set: &[bool],
-        forces: &[f64],
-        lste: f64,
+        eq: &Equalities,
         tolerance: f64,
+        mut flip: Option<&mut [bool]>,
     ) -> Option<(usize, f64)> {
-        let scale = scale + lste.abs();
+        let scale = scale + eq.lste.abs();
         let mut worst: Option<(usize, f64)> = None;
         for i in 0..self.len() {
             let v = if set[i] {
-                -forces[i] / self.force
+                -eq.forces[i] / self.force
             } else {
                 let mut gap = self.deviation[i];
                 for j in 0..self.len() {
                     if j != i {
-                        gap += self.c(i, j) * forces[j];
+                        gap += self.c(i, j) * eq.forces[j];
                     }
                 }
-                (lste - gap) / scale
+                (eq.lste - gap) / scale
             };
-            if v > tolerance && worst.is_none_or(|(_, w)| v > w) {
-                worst = Some((i, v));
+            if v > tolerance {
+                if let Some(next) = flip.as_deref_mut() {
+                    next[i] = !set[i];
+                }
+                if worst.is_none_or(|(_, w)| v > w) {
+                    worst = Some((i, v));
+                }
             }
         }
         worst
@@ -554,8 +604,7 @@ impl<L: ContactLaw> Problem<'_, L> {
         self.solve_general_with(&SolverOptions::default())
     }
 
-    /// Any number of contacts: active set around damped Newton, with an exhaustive search over
-    /// the active sets as a safeguard up to [`SolverOptions::exhaustive_limit`] contacts.
+    /// Any number of contacts, by the active-set strategy of `options` (no closed forms).
     pub fn solve_general_with(&self, options: &SolverOptions) -> Result<Solution, SolveError> {
         if self.is_empty() {
             return Err(SolveError::Invalid("no contacts"));
@@ -565,104 +614,157 @@ impl<L: ContactLaw> Problem<'_, L> {
         self.general(options, &deflections)
     }
 
+    /// The first active set: contacts whose deviation is within reach of the load (a generous
+    /// estimate, twice the deflection scale), each with an equal share of F.
+    fn start(&self, scale: f64) -> (ContactVec<bool>, ContactVec<f64>, f64) {
+        let emin = self.deviation.iter().fold(f64::INFINITY, |m, &e| m.min(e));
+        let set: ContactVec<bool> = self
+            .deviation
+            .iter()
+            .map(|&e| e - emin <= 2.0 * scale)
+            .collect();
+        let count = set.iter().filter(|&&s| s).count().max(1) as f64;
+        let f0 = set
+            .iter()
+            .map(|&s| if s { self.force / count } else { 0.0 })
+            .collect();
+        (set, f0, count)
+    }
+
     fn general(
         &self,
         options: &SolverOptions,
         deflections: &[f64],
     ) -> Result<Solution, SolveError> {
-        let n = self.len();
-        // Start: contacts whose deviation is within reach of the load (a generous estimate).
-        let emin = self.deviation.iter().fold(f64::INFINITY, |m, &e| m.min(e));
         let scale = self.displacement_scale(deflections);
-        let reach = 2.0 * scale;
-        let mut set: ContactVec<bool> = self.deviation.iter().map(|&e| e - emin <= reach).collect();
-        let count = set.iter().filter(|&&s| s).count().max(1) as f64;
-        let mut f0: ContactVec<f64> = set
-            .iter()
-            .map(|&s| if s { self.force / count } else { 0.0 })
-            .collect();
-        let mut total_iter = 0;
-        let mut tried = 0;
-        let mut best = f64::INFINITY;
-        let changes = options.active_set_changes_per_contact as usize * n + 4;
-        for _ in 0..changes {
-            tried += 1;
-            let Some(eq) = self.solve_equalities(&set, &f0, scale, options) else {
-                break;
-            };
-            total_iter += eq.iterations;
-            best = best.min(eq.residual);
-            if eq.residual > options.tolerance {
-                break;
-            }
-            match self.violation(scale, &set, &eq.forces, eq.lste, options.tolerance) {
-                None => {
-                    return Ok(self.finish(
-                        &set,
-                        eq,
-                        total_iter,
-                        tried,
-                        StopReason::ActiveSetConverged,
-                    ))
-                }
-                Some((i, _)) => {
-                    set[i] = !set[i];
-                    if !set.iter().any(|&s| s) {
-                        break;
-                    }
-                    f0 = eq.forces;
-                    for k in 0..n {
-                        if set[k] && f0[k] <= 0.0 {
-                            f0[k] = self.force * 1e-3;
-                        }
-                    }
-                }
-            }
-        }
-        // Safeguard: every non-empty active set, smallest mask first.
-        if n <= options.exhaustive_limit {
-            for mask in 1u64..(1 << n) {
-                let s: ContactVec<bool> = (0..n).map(|i| mask & (1 << i) != 0).collect();
-                let c = s.iter().filter(|&&x| x).count() as f64;
-                let start: ContactVec<f64> = s
-                    .iter()
-                    .map(|&x| if x { self.force / c } else { 0.0 })
-                    .collect();
-                tried += 1;
-                if let Some(eq) = self.solve_equalities(&s, &start, scale, options) {
-                    total_iter += eq.iterations;
-                    best = best.min(eq.residual);
-                    if eq.residual <= options.tolerance
-                        && self
-                            .violation(scale, &s, &eq.forces, eq.lste, options.tolerance)
-                            .is_none()
-                    {
-                        return Ok(self.finish(
-                            &s,
-                            eq,
-                            total_iter,
-                            tried,
-                            StopReason::ExhaustiveSearch,
-                        ));
-                    }
-                }
-            }
-        }
-        Err(SolveError::NotConverged {
-            residual: best,
-            iterations: total_iter,
+        let mut account = Account::default();
+        let found = match options.strategy {
+            Strategy::SingleChange => self
+                .single_change(options, scale, &mut account)
+                .or_else(|| self.exhaustive(options, scale, &mut account)),
+            Strategy::PrimalDual => self.primal_dual(options, scale, &mut account),
+        };
+        found.ok_or(SolveError::NotConverged {
+            residual: account.best,
+            iterations: account.iterations,
         })
     }
 
+    /// One change at a time: the worst violation enters or leaves.
+    fn single_change(
+        &self,
+        options: &SolverOptions,
+        scale: f64,
+        account: &mut Account,
+    ) -> Option<Solution> {
+        let n = self.len();
+        let (mut set, mut f0, _) = self.start(scale);
+        let changes = options.active_set_changes_per_contact as usize * n + 4;
+        for _ in 0..changes {
+            let eq = account.try_set(self.solve_equalities(&set, &f0, scale, options))?;
+            if eq.residual > options.tolerance {
+                return None;
+            }
+            let Some((i, _)) = self.violation(scale, &set, &eq, options.tolerance, None) else {
+                return Some(self.finish(&set, eq, account, StopReason::ActiveSetConverged));
+            };
+            set[i] = !set[i];
+            if !set.iter().any(|&s| s) {
+                return None;
+            }
+            f0 = eq.forces;
+            for k in 0..n {
+                if set[k] && f0[k] <= 0.0 {
+                    f0[k] = self.force * 1e-3;
+                }
+            }
+        }
+        None
+    }
+
+    /// The safeguard: every non-empty active set, smallest mask first, up to
+    /// [`SolverOptions::exhaustive_limit`] contacts.
+    fn exhaustive(
+        &self,
+        options: &SolverOptions,
+        scale: f64,
+        account: &mut Account,
+    ) -> Option<Solution> {
+        let n = self.len();
+        if n > options.exhaustive_limit {
+            return None;
+        }
+        for mask in 1u64..(1 << n) {
+            let s: ContactVec<bool> = (0..n).map(|i| mask & (1 << i) != 0).collect();
+            let c = s.iter().filter(|&&x| x).count() as f64;
+            let start: ContactVec<f64> = s
+                .iter()
+                .map(|&x| if x { self.force / c } else { 0.0 })
+                .collect();
+            let Some(eq) = account.try_set(self.solve_equalities(&s, &start, scale, options))
+            else {
+                continue;
+            };
+            if eq.residual <= options.tolerance
+                && self
+                    .violation(scale, &s, &eq, options.tolerance, None)
+                    .is_none()
+            {
+                return Some(self.finish(&s, eq, account, StopReason::ExhaustiveSearch));
+            }
+        }
+        None
+    }
+
+    /// The primal–dual active-set method: every violation changes at once, the single worst
+    /// change when the next set was visited before.
+    fn primal_dual(
+        &self,
+        options: &SolverOptions,
+        scale: f64,
+        account: &mut Account,
+    ) -> Option<Solution> {
+        let n = self.len();
+        let (mut set, mut f0, count) = self.start(scale);
+        let mut visited: Vec<ContactVec<bool>> = Vec::new();
+        for _ in 0..(options.active_set_changes_per_contact as usize * n + 4) {
+            visited.push(set.clone());
+            let eq = account.try_set(self.solve_equalities(&set, &f0, scale, options))?;
+            if eq.residual > options.tolerance {
+                return None;
+            }
+            let mut next = set.clone();
+            let Some((w, _)) = self.violation(scale, &set, &eq, options.tolerance, Some(&mut next))
+            else {
+                return Some(self.finish(&set, eq, account, StopReason::ActiveSetConverged));
+            };
+            if !next.iter().any(|&s| s) || visited.contains(&next) {
+                next = set.clone();
+                next[w] = !next[w];
+            }
+            if !next.iter().any(|&s| s) {
+                return None;
+            }
+            f0 = eq.forces;
+            for i in 0..n {
+                if next[i] && f0[i] <= 0.0 {
+                    f0[i] = self.force * 1e-3 / count;
+                }
+            }
+            set = next;
+        }
+        None
+    }
+
+    /// The solution of a converged active set: loaded forces within tolerance of zero clamped,
+    /// each contact's deflection at its force, the account of the search.
     fn finish(
         &self,
         set: &[bool],
         eq: Equalities,
-        newton_iterations: u32,
-        active_sets_tried: u32,
+        account: &Account,
         stop: StopReason,
     ) -> Solution {
-        // Within tolerance a loaded force may be a hair below zero: clamp it.
         let forces: ContactVec<f64> = (0..self.len())
             .map(|i| if set[i] { eq.forces[i].max(0.0) } else { 0.0 })
             .collect();
@@ -677,10 +779,47 @@ impl<L: ContactLaw> Problem<'_, L> {
             lste: eq.lste,
             deflections,
             loaded,
-            newton_iterations,
-            active_sets_tried,
+            newton_iterations: account.iterations,
+            active_sets_tried: account.tried,
             residual: eq.residual,
             stop,
         }
+    }
+}
+
+/// The residuals of the equalities of one active set at z (see [`Problem::residuals`]).
+struct Residuals {
+    r: ContactVec<f64>,
+    f: ContactVec<f64>,
+    df: ContactVec<f64>,
+    max: f64,
+    squares: f64,
+}
+
+/// What an active-set search spent: Newton iterations, sets tried, best residual.
+struct Account {
+    iterations: u32,
+    tried: u32,
+    best: f64,
+}
+
+impl Default for Account {
+    fn default() -> Self {
+        Self {
+            iterations: 0,
+            tried: 0,
+            best: f64::INFINITY,
+        }
+    }
+}
+
+impl Account {
+    /// Counts one active set tried and its equalities' iterations and residual.
+    fn try_set(&mut self, eq: Option<Equalities>) -> Option<Equalities> {
+        self.tried += 1;
+        let eq = eq?;
+        self.iterations += eq.iterations;
+        self.best = self.best.min(eq.residual);
+        Some(eq)
     }
 }

@@ -18,15 +18,12 @@
 //! - the lead modifications and the misalignment as a gap at y_j (§22.5, [`crate::lead`]).
 
 use super::{
-    ContactZone, MeshGeometry, MeshPosition, PairResult, PositionResult, PreparedPair,
-    ToothCompliance, MAX_CONTACTS_IN_ZONE,
+    ContactZone, MeshGeometry, MeshPosition, PairResult, PreparedPair, ToothCompliance,
+    MAX_CONTACTS_IN_ZONE,
 };
-use crate::deviations::PreparedDeviations;
 use crate::geometry::{inv, GearPair, Side};
 use crate::lead::LeadModifications;
-use crate::solver::{ContactVec, Problem, Solution, SolveError, SolverOptions};
-
-use crate::stiffness::beam::BeamCompliance;
+use crate::solver::ContactVec;
 use crate::stiffness::hertz::{Law, PowerLaw};
 use smallvec::SmallVec;
 
@@ -183,17 +180,6 @@ pub fn chain_compliance(ground: &[f64], links: &[f64]) -> Vec<f64> {
     out
 }
 
-fn scaled(tc: ToothCompliance, factor: f64) -> ToothCompliance {
-    ToothCompliance {
-        beam: BeamCompliance {
-            bending: tc.beam.bending * factor,
-            shear: tc.beam.shear * factor,
-            axial: tc.beam.axial * factor,
-        },
-        fillet: tc.fillet * factor,
-    }
-}
-
 /// The slices of one tooth pair at a position.
 struct ToothPairSlices {
     /// Tooth-pair slot k (0 = the pair that entered last, −1 the one before A).
@@ -291,8 +277,8 @@ impl PreparedPair {
                 pr.slice = j as u16;
                 pr.face_position = y;
                 pr.lead_gap = sl.lead_gap[j];
-                pr.pinion = scaled(tooth(Side::Pinion, k, y, pr.s_on(Side::Pinion)), nf);
-                pr.gear = scaled(tooth(Side::Gear, k, y, pr.s_on(Side::Gear)), nf);
+                pr.pinion = tooth(Side::Pinion, k, y, pr.s_on(Side::Pinion)).scaled(nf);
+                pr.gear = tooth(Side::Gear, k, y, pr.s_on(Side::Gear)).scaled(nf);
                 *slot = Some(pairs.len());
                 pairs.push(pr);
             }
@@ -445,172 +431,36 @@ impl PreparedPair {
         }
     }
 
-    /// The equilibrium of the sliced contacts (docs/model.md §8 on every slice, §22): one law per
-    /// slice, the gap to δ_LSTE of every contact, and the loaded tooth pairs counted once.
-    pub(super) fn solve_sliced_into(
+    /// The sliced geometry of `geometry`'s position with the cracked teeth's slice compliances
+    /// (docs/model.md §19 with §22.5), when a cracked tooth is in mesh there; None otherwise (the
+    /// cached grid geometry is the healthy one). The slice coupling spreads the load over the
+    /// cracked and intact slices of that tooth with these compliances.
+    pub(super) fn cracked_slices(
         &self,
         geometry: &MeshGeometry,
         position: MeshPosition,
-        deviations: &PreparedDeviations,
-        force: f64,
-        out: &mut PositionResult,
-    ) -> Result<(), SolveError> {
-        // A cracked tooth in mesh: its slices' compliances at this position (the cached grid
-        // geometry is the healthy one).
-        let faulty;
-        let geometry = match (self.faults(), self.slicing()) {
-            (Some(f), Some(sl)) => {
-                let tooth_of = |side: Side, k: i64| {
-                    let (_, p, g) = self.slot_teeth(position.newest_mesh_index, k);
-                    match side {
-                        Side::Pinion => p,
-                        Side::Gear => g,
-                    }
-                };
-                let cracked = geometry.pairs.iter().any(|pr| {
-                    let k = pr.mesh_index;
-                    [Side::Pinion, Side::Gear]
-                        .iter()
-                        .any(|&side| f.is_cracked(side, tooth_of(side, k)))
-                });
-                if cracked {
-                    faulty =
-                        self.sliced_mesh_geometry_with(sl, geometry.theta_loc, &|side, k, y, s| {
-                            let healthy = self.tooth_compliance(side, s);
-                            f.slice_compliance(&self.pair, side, tooth_of(side, k), s, y, healthy)
-                                .unwrap_or(healthy)
-                        });
-                    &faulty
-                } else {
-                    geometry
-                }
+    ) -> Option<MeshGeometry> {
+        let (f, sl) = (self.faults()?, self.slicing()?);
+        let tooth_of = |side: Side, k: i64| {
+            let (_, p, g) = self.slot_teeth(position.newest_mesh_index, k);
+            match side {
+                Side::Pinion => p,
+                Side::Gear => g,
             }
-            _ => geometry,
         };
-        self.contacts_into(geometry, position, deviations, &mut out.pairs);
-        // Spalls and broken teeth: the slices they take out of contact (left out of the problem
-        // with their coupling rows and columns, reported unloaded) and a spall floor's gap.
-        let n = out.pairs.len();
-        let mut keep: SmallVec<[bool; 64]> = smallvec::smallvec![true; n];
-        if let Some(f) = self.faults().filter(|f| f.has_surface_faults()) {
-            for (i, pr) in out.pairs.iter_mut().enumerate() {
-                for side in [Side::Pinion, Side::Gear] {
-                    let tooth = match side {
-                        Side::Pinion => pr.pinion_tooth,
-                        Side::Gear => pr.gear_tooth,
-                    };
-                    let e = f.surface(
-                        &self.pair,
-                        side,
-                        tooth,
-                        pr.s_on(side),
-                        Some(pr.face_position),
-                    );
-                    keep[i] &= e.reachable;
-                    match side {
-                        Side::Pinion => pr.deviation_pinion += e.gap,
-                        Side::Gear => pr.deviation_gear += e.gap,
-                    }
-                }
-            }
-        }
-        let deviation: ContactVec<f64>;
-        let sol;
-        if keep.iter().all(|&k| k) {
-            deviation = out.pairs.iter().map(PairResult::deviation).collect();
-            sol = solve_slices(
-                &mut out.pairs,
-                &geometry.compliance,
-                &geometry.coupling,
-                &geometry.laws,
-                &deviation,
-                force,
-                &self.solver,
-            )?;
-        } else {
-            let idx: SmallVec<[usize; 64]> = (0..n).filter(|&i| keep[i]).collect();
-            if idx.is_empty() {
-                return Err(SolveError::Invalid(
-                    "no slice can touch at this position (a spall or a broken tooth takes every contact)",
-                ));
-            }
-            let m = idx.len();
-            let compliance: ContactVec<f64> = idx.iter().map(|&i| geometry.compliance[i]).collect();
-            let laws: ContactVec<Law> = idx.iter().map(|&i| geometry.laws[i]).collect();
-            let mut coupling: SmallVec<[f64; 36]> = smallvec::smallvec![0.0; m * m];
-            for (a, &i) in idx.iter().enumerate() {
-                for (b, &j) in idx.iter().enumerate() {
-                    coupling[a * m + b] = geometry.coupling[i * n + j];
-                }
-            }
-            let mut kept: ContactVec<PairResult> = idx.iter().map(|&i| out.pairs[i]).collect();
-            deviation = kept.iter().map(PairResult::deviation).collect();
-            sol = solve_slices(
-                &mut kept,
-                &compliance,
-                &coupling,
-                &laws,
-                &deviation,
-                force,
-                &self.solver,
-            )?;
-            for pr in out.pairs.iter_mut() {
-                pr.force = 0.0;
-                pr.load_share = 0.0;
-                pr.loaded = false;
-                pr.contact_deflection = 0.0;
-                pr.gap = None;
-            }
-            for (a, &i) in idx.iter().enumerate() {
-                out.pairs[i] = kept[a];
-            }
-        }
-        let mut loaded: SmallVec<[i64; 8]> = out
-            .pairs
-            .iter()
-            .filter(|pr| pr.loaded)
-            .map(|pr| pr.mesh_index)
-            .collect();
-        loaded.dedup();
-        out.set_totals(geometry.theta_loc, &deviation, &sol, force, loaded.len());
-        out.n_pairs = n;
-        Ok(())
-    }
-}
-
-/// The equilibrium of the sliced contacts `pairs` (their compliances, coupling, laws and gaps
-/// given): forces, contact deflections and each contact's remaining gap to δ_LSTE written back.
-fn solve_slices(
-    pairs: &mut [PairResult],
-    compliance: &[f64],
-    coupling: &[f64],
-    laws: &[Law],
-    deviation: &[f64],
-    force: f64,
-    options: &SolverOptions,
-) -> Result<Solution, SolveError> {
-    let n = pairs.len();
-    let problem = Problem {
-        compliance,
-        coupling,
-        deviation,
-        laws,
-        force,
-    };
-    let sol = super::slice_solver::solve_many(&problem, options)?;
-    super::apply_forces(pairs, laws, &sol, force);
-    for i in 0..n {
-        let mut moved = deviation[i] + pairs[i].contact_deflection + compliance[i] * pairs[i].force;
-        for j in (0..n).filter(|&j| j != i) {
-            moved += coupling[i * n + j] * pairs[j].force;
-        }
-        pairs[i].gap = Some(if pairs[i].loaded {
-            0.0
-        } else {
-            (moved - sol.lste).max(0.0)
+        let cracked = geometry.pairs.iter().any(|pr| {
+            [Side::Pinion, Side::Gear]
+                .iter()
+                .any(|&side| f.is_cracked(side, tooth_of(side, pr.mesh_index)))
         });
+        cracked.then(|| {
+            self.sliced_mesh_geometry_with(sl, geometry.theta_loc, &|side, k, y, s| {
+                let healthy = self.tooth_compliance(side, s);
+                f.slice_compliance(&self.pair, side, tooth_of(side, k), s, y, healthy)
+                    .unwrap_or(healthy)
+            })
+        })
     }
-    Ok(sol)
 }
 
 #[cfg(test)]
