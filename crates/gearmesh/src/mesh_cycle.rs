@@ -246,6 +246,11 @@ pub struct Summary {
     /// Largest face load factor over the positions (largest over mean line load, docs/model.md
     /// §22.6).
     pub face_load_factor_max: f64,
+    /// Largest ISO 6336-1 face load factor K_Hβ = max w / mean w over the positions (the load per
+    /// unit face width summed over the contact lines, over b/20 strips; docs/model.md §22.6).
+    pub k_h_beta_max: f64,
+    /// Largest load per unit face width w(y) over the positions (N/m; docs/model.md §22.6).
+    pub line_load_max_n_per_m: f64,
     /// Mean K_mesh over the positions (N/m).
     pub k_mesh_mean_n_per_m: f64,
     /// Minimum K_mesh (N/m).
@@ -365,6 +370,8 @@ pub struct SummaryBuilder {
     contact_ratio: f64,
     overlap_ratio: f64,
     face_load_max: f64,
+    k_h_beta_max: f64,
+    line_load_max: f64,
     pinion_teeth: u32,
     cycle_len: usize,
     count: usize,
@@ -441,6 +448,8 @@ impl SummaryBuilder {
             contact_ratio: prepared.pair().contact_ratio,
             overlap_ratio: prepared.pair().helix.overlap_ratio,
             face_load_max: 0.0,
+            k_h_beta_max: 0.0,
+            line_load_max: 0.0,
             pinion_teeth: prepared.pair().pinion.teeth,
             cycle_len: sweep.positions_per_cycle,
             count: 0,
@@ -499,6 +508,8 @@ impl SummaryBuilder {
         self.max_residual = self.max_residual.max(r.residual);
         self.max_iterations = self.max_iterations.max(r.newton_iterations);
         self.face_load_max = self.face_load_max.max(r.face_load_factor());
+        self.k_h_beta_max = self.k_h_beta_max.max(r.k_h_beta);
+        self.line_load_max = self.line_load_max.max(r.line_load_max);
         if self.tooth_aware && self.sweep.len() <= MAX_SPAN_SPECTRUM_SAMPLES {
             self.span_k.push(r.k_mesh);
             self.span_lste.push(r.lste * 1e6);
@@ -630,6 +641,8 @@ impl SummaryBuilder {
             overlap_ratio: self.overlap_ratio,
             total_contact_ratio: self.contact_ratio + self.overlap_ratio,
             face_load_factor_max: self.face_load_max,
+            k_h_beta_max: self.k_h_beta_max,
+            line_load_max_n_per_m: self.line_load_max,
             k_mesh_mean_n_per_m: self.k_sum / n,
             k_mesh_min_n_per_m: self.k_min,
             k_mesh_max_n_per_m: self.k_max,

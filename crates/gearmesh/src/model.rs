@@ -19,6 +19,7 @@ use smallvec::SmallVec;
 
 mod position;
 mod slicing;
+pub use position::FACE_STRIPS;
 pub use slicing::{chain_compliance, FaceSlicing};
 
 /// Modulus used in the three beam terms (docs/model.md §3, setting `tooth_modulus`).
@@ -1159,6 +1160,12 @@ pub struct PositionResult {
     pub residual: f64,
     /// How the solver reached the answer.
     pub stop: StopReason,
+    /// ISO 6336-1 face load factor K_Hβ = max w / mean w of the load per unit face width w(y)
+    /// summed over the contact lines, over face strips of b/20 (docs/model.md §22.6); 1 for an
+    /// unsliced pair (its load is uniform across the face).
+    pub k_h_beta: f64,
+    /// The largest load per unit face width w(y) over the face strips (N/m).
+    pub line_load_max: f64,
 }
 
 impl PositionResult {

@@ -383,3 +383,70 @@ fn iso_6336_method_b_for_the_helical_pair() {
         .c_gamma_beta
         .is_none());
 }
+
+/// K_mesh mean, LSTE peak-to-peak, K_Hβ max and the largest line load of one run.
+fn converged_measures(r: &RunResult) -> [f64; 4] {
+    let s = &r.summary;
+    let lste: Vec<f64> = r.points.iter().map(|p| p.result.lste).collect();
+    let pp = lste.iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v))
+        - lste.iter().fold(f64::INFINITY, |m, &v| m.min(v));
+    [
+        s.k_mesh_mean_n_per_m,
+        pp,
+        s.k_h_beta_max,
+        s.line_load_max_n_per_m,
+    ]
+}
+
+/// Slice convergence at the default slicing (docs/model.md §22.8): from n = 40 (the default) to
+/// 80 slices K_mesh mean, LSTE peak-to-peak, K_Hβ and the largest line load change by ≤ 1 % on a
+/// crowned spur pair, a misaligned spur pair and the automotive helical pair of issue 23; and
+/// the order of convergence of K_mesh on the misaligned pair from 10, 20, 40 slices is one (the
+/// edge of the loaded zone inside the face moves in steps of one slice: an O(w) error), measured
+/// p = log2((K10 − K20)/(K20 − K40)) = 1.02.
+#[test]
+fn the_default_slicing_is_converged() {
+    let crowned = table1("", "", "[pinion.lead_crowning]\namplitude_um = 10.0\n");
+    let misaligned = table1("[pair.misalignment]\nslope_um = 15.0\n", "", "");
+    let helical = "[pair]\nmodule_mm = 2.0\nface_width_mm = 22.0\nhelix_angle_deg = 25.0\n\
+        [pair.misalignment]\nslope_um = 10.0\n\
+        [pinion]\nteeth = 23\nbore_radius_mm = 10.0\n[pinion.lead_crowning]\namplitude_um = 5.0\n\
+        [gear]\nteeth = 41\nbore_radius_mm = 20.0\n[load]\ntorque_nm = 200.0\n\
+        [model]\n\n[sweep]\npositions_per_cycle = 24\n"
+        .to_string();
+    let at = |text: &str, n: u32| {
+        let t = text.replace("[model]\n", &format!("[model]\nslices = {n}\n"));
+        converged_measures(&run(&t).1)
+    };
+    for (name, text) in [
+        ("crowned", &crowned),
+        ("misaligned", &misaligned),
+        ("helical", &helical),
+    ] {
+        let (a, _) = run(text);
+        assert_eq!(a.settings().slices, gearmesh::spec::DEFAULT_SLICES);
+        let (coarse, fine) = (at(text, 40), at(text, 80));
+        for (k, what) in ["K_mesh", "LSTE p-p", "K_Hβ", "w max"].iter().enumerate() {
+            let change = rel(coarse[k], fine[k]);
+            println!(
+                "{name} {what}: {:.6e} → {:.6e} ({:+.3} %)",
+                coarse[k],
+                fine[k],
+                100.0 * change
+            );
+            assert!(
+                change <= 0.01,
+                "{name} {what}: {} vs {}",
+                coarse[k],
+                fine[k]
+            );
+        }
+    }
+    let k: Vec<f64> = [10, 20, 40]
+        .iter()
+        .map(|&n| at(&misaligned, n)[0])
+        .collect();
+    let order = ((k[0] - k[1]) / (k[1] - k[2])).log2();
+    println!("misaligned K_mesh {k:?}: order {order:.3}");
+    assert!((0.8..1.3).contains(&order), "order {order}");
+}

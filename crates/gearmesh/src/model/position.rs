@@ -169,6 +169,10 @@ impl PreparedPair {
             }
         }
         out.set_totals(theta_loc, &deviation, &sol, force, loaded);
+        (out.k_h_beta, out.line_load_max) = match self.slicing() {
+            Some(sl) => face_load(&out.pairs, sl.count(), self.pair.face_width, force),
+            None => (1.0, force / self.pair.face_width),
+        };
         Ok(())
     }
 
@@ -231,4 +235,44 @@ fn apply_forces(pairs: &mut [PairResult], laws: &[Law], sol: &Solution, force: f
         pr.contact_deflection = sol.deflections[k];
         pr.contact_compliance = ContactLaw::secant_from(&laws[k], f, sol.deflections[k]);
     }
+}
+
+/// Face strips over which the face load distribution is averaged for K_Hβ (docs/model.md
+/// §22.6): b/20, the 1 mm strips of the finite-element reference for b = 20 mm. A strip average
+/// converges with the slices where the line load itself does not (a contact line shrinking to a
+/// point at a face end or a tooth edge).
+pub const FACE_STRIPS: usize = 20;
+
+/// ISO 6336-1's face load distribution at one position (docs/model.md §22.6): the load per unit
+/// face width w(y) = Σ_k F_kj / w of slice j (summed over the contact lines of every tooth pair
+/// there), averaged over [`FACE_STRIPS`] equal strips (each slice's load spread uniformly over
+/// its width), and K_Hβ = max w / mean w with mean w = F/b. Returns (K_Hβ, max w in N/m).
+pub(crate) fn face_load(
+    pairs: &[PairResult],
+    slices: usize,
+    face_width: f64,
+    force: f64,
+) -> (f64, f64) {
+    let mut strips = [0.0_f64; FACE_STRIPS];
+    let per_slice = FACE_STRIPS as f64 / slices as f64;
+    for pr in pairs.iter().filter(|pr| pr.force > 0.0) {
+        // Slice j covers strips [j·r, (j + 1)·r) with r = strips per slice.
+        let (lo, hi) = (
+            f64::from(pr.slice) * per_slice,
+            f64::from(pr.slice + 1) * per_slice,
+        );
+        let mut x = lo;
+        while x < hi {
+            let k = (x.floor() as usize).min(FACE_STRIPS - 1);
+            let end = ((k + 1) as f64).min(hi);
+            strips[k] += pr.force * (end - x) / per_slice;
+            if end <= x {
+                break;
+            }
+            x = end;
+        }
+    }
+    let max = strips.iter().fold(0.0_f64, |m, &f| m.max(f));
+    let strip_width = face_width / FACE_STRIPS as f64;
+    (max * FACE_STRIPS as f64 / force, max / strip_width)
 }

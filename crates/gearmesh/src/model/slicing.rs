@@ -122,6 +122,28 @@ impl FaceSlicing {
         self.width * (1.0 + self.tan_base_helix * self.tan_base_helix).sqrt()
     }
 
+    /// The part of slice j of the tooth pair whose contact line leaves the face end y = +W/2 at
+    /// s_k that lies on the path of contact s_A ≤ s(y) ≤ s_E, s(y) = s_k + (y − W/2) tan β_b:
+    /// its fraction of the slice width and its centre y_c; None for a spur slicing (tan β_b =
+    /// 0, a slice is wholly in or out).
+    fn on_path(&self, pair: &GearPair, s_k: f64, j: usize) -> Option<(f64, f64)> {
+        let t = self.tan_base_helix;
+        if t <= 0.0 {
+            return None;
+        }
+        let half = 0.5 * pair.face_width;
+        let (y0, y1) = (half + (pair.s_a - s_k) / t, half + (pair.s_e - s_k) / t);
+        let (c, hw) = (self.centres[j], 0.5 * self.width);
+        let (a, b) = ((c - hw).max(y0), (c + hw).min(y1));
+        if b <= a {
+            return Some((0.0, c));
+        }
+        if a == c - hw && b == c + hw {
+            return Some((1.0, c));
+        }
+        Some(((b - a) / self.width, 0.5 * (a + b)))
+    }
+
     /// Coupling stiffness between neighbouring slices of the tooth of `side` loaded at height h
     /// above its root circle: k_c = G_p/w, G_p = 2D(1.2 − 1.5ν)/h (N/m).
     fn neighbour_stiffness(&self, side: Side, height: f64) -> f64 {
@@ -129,6 +151,10 @@ impl FaceSlicing {
         self.pasternak[i] / (height.max(1e-9) * self.width)
     }
 }
+
+/// Smallest fraction of a slice's width in contact that is kept as a contact (below it the
+/// clipped contact carries nothing measurable and its law would be ill-conditioned).
+const MIN_CONTACT_FRACTION: f64 = 1e-6;
 
 /// Normal tooth thickness on the reference circle t = 2R(α2 − inv α_t) cos β (m): the plate
 /// thickness of the Pasternak parameter (transverse chordal thickness of the involute tooth,
@@ -198,8 +224,9 @@ impl ToothPairSlices {
             .filter(|pr| pr.zone != ContactZone::OnPath)
     }
 
-    /// LOA-equivalent position of slice j's load point on the tooth of `side`: a corner's
-    /// own, else the slice's position on the line of action within the interpolation domain.
+    /// LOA-equivalent position of slice j's load point on the tooth of `side`: its contact's
+    /// own (a corner's load point, or s on the path), else the slice centre's position on the
+    /// line of action within the interpolation domain.
     fn load_point(
         &self,
         pp: &PreparedPair,
@@ -208,8 +235,8 @@ impl ToothPairSlices {
         side: Side,
         j: usize,
     ) -> f64 {
-        match self.corner(pairs, j) {
-            Some(pr) => pr.s_on(side),
+        match self.index[j] {
+            Some(i) => pairs[i].s_on(side),
             None => (self.s_k + (sl.centres[j] - 0.5 * pp.pair.face_width) * sl.tan_base_helix)
                 .clamp(pp.domain.0, pp.domain.1),
         }
@@ -252,6 +279,8 @@ impl PreparedPair {
             (0, 0.0)
         };
         let mut pairs: ContactVec<PairResult> = ContactVec::new();
+        // Fraction of each contact's slice width in contact (< 1 where the line ends at A or E).
+        let mut fractions: SmallVec<[f64; 64]> = SmallVec::new();
         let mut groups: Vec<ToothPairSlices> = Vec::new();
         for k in first..MAX_CONTACTS_IN_ZONE as i64 {
             let sk = p.s_a + p.pinion.base_radius * theta_loc + k as f64 * p.base_pitch;
@@ -262,7 +291,21 @@ impl PreparedPair {
             for (j, slot) in index.iter_mut().enumerate() {
                 let y = sl.centres[j];
                 let s = sk + (y - half) * sl.tan_base_helix;
-                let mut pr = if s < p.s_a - tol || s > p.s_e + tol {
+                // Without contact outside the path a helical slice's contact line ends at A and
+                // E: the part of the slice on the path (§22.2).
+                let clip = (!extended && sl.tan_base_helix > 0.0)
+                    .then(|| sl.on_path(p, sk, j))
+                    .flatten();
+                let mut pr = if let Some((fraction, _)) = clip {
+                    if fraction <= MIN_CONTACT_FRACTION {
+                        continue;
+                    }
+                    PairResult {
+                        mesh_index: k,
+                        s: s.clamp(p.s_a, p.s_e),
+                        ..PairResult::default()
+                    }
+                } else if s < p.s_a - tol || s > p.s_e + tol {
                     match extended.then(|| self.corner_contact(s, k)).flatten() {
                         Some(pr) => pr,
                         None => continue,
@@ -277,6 +320,14 @@ impl PreparedPair {
                 pr.slice = j as u16;
                 pr.face_position = y;
                 pr.lead_gap = sl.lead_gap[j];
+                let mut fraction = 1.0;
+                if let Some((f, yc)) = clip.filter(|&(f, _)| f < 1.0) {
+                    // The clipped part's centre carries the contact: its s and lead gap.
+                    fraction = f;
+                    pr.s = (sk + (yc - half) * sl.tan_base_helix).clamp(p.s_a, p.s_e);
+                    pr.lead_gap = sl.lead.gap(yc, p.face_width);
+                }
+                fractions.push(fraction);
                 pr.pinion = tooth(Side::Pinion, k, y, pr.s_on(Side::Pinion)).scaled(nf);
                 pr.gear = tooth(Side::Gear, k, y, pr.s_on(Side::Gear)).scaled(nf);
                 *slot = Some(pairs.len());
@@ -411,11 +462,18 @@ impl PreparedPair {
         // each slice's own position over its width (docs/model.md §22.3, §23.1).
         // A tip corner's law is scaled by its λ (§23.2).
         let weber = self.settings.contact == crate::stiffness::hertz::ContactModel::Weber;
+        // A clipped slice's contact works on its part of the width.
         let laws = pairs
             .iter()
-            .map(|pr| {
+            .zip(&fractions)
+            .map(|(pr, &fraction)| {
                 let law = if weber {
-                    self.law_at(pr.s, sl.width)
+                    self.law_at(pr.s, sl.width * fraction)
+                } else if fraction < 1.0 {
+                    Law::Power(PowerLaw::with_exponent(
+                        sl.law.c_h * fraction.powf(-sl.law.kappa),
+                        sl.law.kappa,
+                    ))
                 } else {
                     Law::Power(sl.law)
                 };

@@ -47,7 +47,7 @@ pub(super) fn is_true(v: &bool) -> bool {
 }
 
 /// Default number of slices of a helical pair or of a pair with lead modifications.
-pub const DEFAULT_SLICES: u16 = 30;
+pub const DEFAULT_SLICES: u16 = 40;
 
 /// Largest number of slices accepted (from [`crate::keys::KEYS`]).
 pub const MAX_SLICES: i64 = crate::keys::range("model.slices").hi() as i64;
@@ -201,7 +201,7 @@ pub(super) fn slices(
         c.push(
             "model.slices",
             1,
-            "cannot resolve lead modifications or misalignment across the face: use 2 or more (default 30)",
+            "cannot resolve lead modifications or misalignment across the face: use 2 or more (default 40)",
         );
     }
     n
