@@ -195,6 +195,49 @@ fn benches(c: &mut Criterion) {
     h.finish();
 }
 
+/// Issue 23: the automotive helical pair of the issue (z = 23/41, m_n = 2 mm, β = 25°, b = 22 mm,
+/// 5 µm lead crowning on the pinion, 10 µm misalignment, 200 N·m) at the default slicing, 60
+/// positions of one mesh cycle on one thread: cold (validate, prepare, solve) and warm (cached
+/// grid, the solve alone). Per position = the time / 60.
+pub const ISSUE23_HELICAL: &str =
+    "[pair]\nmodule_mm = 2.0\nface_width_mm = 22.0\nhelix_angle_deg = 25.0\n\
+    [pair.misalignment]\nslope_um = 10.0\n\
+    [pinion]\nteeth = 23\nbore_radius_mm = 10.0\n[pinion.lead_crowning]\namplitude_um = 5.0\n\
+    [gear]\nteeth = 41\nbore_radius_mm = 20.0\n[load]\ntorque_nm = 200.0\n\
+    [sweep]\npositions_per_cycle = 60\n";
+
+fn issue23(c: &mut Criterion) {
+    let spec = gearmesh::parse_toml(ISSUE23_HELICAL).unwrap();
+    let a = Analysis::try_from(&spec).unwrap();
+    assert_eq!(a.sweep().len(), 60);
+    let mut g = c.benchmark_group("issue23_helical_default_slices_60_positions");
+    g.sample_size(10);
+    let cycle = |a: &Analysis, p: &gearmesh::PreparedPair, d: &PreparedDeviations| {
+        let mut acc = 0.0;
+        a.driver_with(p, d, a.force())
+            .parallel(false)
+            .run(&mut |pt: &gearmesh::SweepPoint| acc += pt.result.k_mesh)
+            .unwrap();
+        acc
+    };
+    g.bench_function("cold: validate + prepare + solve cycle", |b| {
+        b.iter(|| {
+            let a = Analysis::try_from(black_box(&spec)).unwrap();
+            let p = a.prepare();
+            let d = PreparedDeviations::new(a.pair(), a.deviations());
+            black_box(cycle(&a, &p, &d))
+        })
+    });
+    let mut p = a.prepare();
+    p.cache_grid(a.sweep().positions_per_cycle);
+    assert!(p.has_grid(60));
+    let d = PreparedDeviations::new(a.pair(), a.deviations());
+    g.bench_function("warm: solve cycle (cached grid)", |b| {
+        b.iter(|| black_box(cycle(&a, &p, &d)))
+    });
+    g.finish();
+}
+
 /// Issue 5's tolerance target: 10,000 samples × 360 positions, on both cores and on one.
 fn tolerance(c: &mut Criterion) {
     let mut spec = everything_on();
@@ -272,5 +315,5 @@ fn revolution(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(mesh, benches, tolerance, revolution);
+criterion_group!(mesh, benches, tolerance, revolution, issue23);
 criterion_main!(mesh);
