@@ -276,3 +276,36 @@ pub(crate) fn face_load(
     let strip_width = face_width / FACE_STRIPS as f64;
     (max * FACE_STRIPS as f64 / force, max / strip_width)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn loaded(slice: u16, force: f64) -> PairResult {
+        PairResult {
+            slice,
+            force,
+            ..PairResult::default()
+        }
+    }
+
+    /// Hand values: a uniform load gives K_Hβ = 1 and w = F/b; the whole load on one slice of 40
+    /// (half a strip) puts F in one strip: K_Hβ = F/(F/20) = 20; the loads of two tooth pairs at
+    /// one slice add; a slice over two strips halves its load between them.
+    #[test]
+    fn strip_face_load_matches_hand_values() {
+        let (b, f) = (0.02, 1000.0);
+        let uniform: Vec<PairResult> = (0..40).map(|j| loaded(j, f / 40.0)).collect();
+        let (k, w) = face_load(&uniform, 40, b, f);
+        assert!((k - 1.0).abs() < 1e-12, "{k}");
+        assert!((w - f / b).abs() < 1e-9 * f / b, "{w}");
+        let (k, _) = face_load(&[loaded(7, f)], 40, b, f);
+        assert!((k - 20.0).abs() < 1e-12, "{k}");
+        // 10 slices, each over two strips: a load on slice 3 fills strips 6 and 7 with F/2 each.
+        let (k, _) = face_load(&[loaded(3, 0.6 * f), loaded(3, 0.4 * f)], 10, b, f);
+        assert!((k - 10.0).abs() < 1e-12, "{k}");
+        // 30 slices (2/3 strip each): slice 1 covers [2/3, 4/3): strip 0 gets ½, strip 1 ½.
+        let (k, _) = face_load(&[loaded(1, f)], 30, b, f);
+        assert!((k - 10.0).abs() < 1e-9, "{k}");
+    }
+}
