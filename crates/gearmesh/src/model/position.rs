@@ -23,8 +23,8 @@ pub(super) struct ContactSet<'g> {
     laws: Cow<'g, [Law]>,
     /// Coupling C_ij (m/N), row-major n × n.
     coupling: &'g [f64],
-    /// Which contacts can touch; None: all.
-    reachable: Option<SmallVec<[bool; 64]>>,
+    /// Which contacts can touch; None: all (boxed: the healthy path moves only a null pointer).
+    reachable: Option<Box<[bool]>>,
 }
 
 impl PreparedPair {
@@ -108,7 +108,7 @@ impl PreparedPair {
             );
         }
         if reachable.iter().any(|&r| !r) {
-            set.reachable = Some(reachable);
+            set.reachable = Some(reachable.into_vec().into_boxed_slice());
         }
         set
     }
@@ -159,15 +159,21 @@ impl PreparedPair {
                 });
             }
         }
-        // Loaded tooth pairs: a pair's contacts (slices) are neighbours in the list.
-        let mut loaded = 0;
-        let mut last = None;
-        for pr in pairs.iter().filter(|pr| pr.loaded) {
-            if last != Some(pr.mesh_index) {
-                loaded += 1;
-                last = Some(pr.mesh_index);
+        // Loaded tooth pairs: a pair's contacts (slices) are neighbours in the list; unsliced,
+        // each contact is a tooth pair.
+        let loaded = if self.slicing.is_some() {
+            let mut count = 0;
+            let mut last = None;
+            for pr in pairs.iter().filter(|pr| pr.loaded) {
+                if last != Some(pr.mesh_index) {
+                    count += 1;
+                    last = Some(pr.mesh_index);
+                }
             }
-        }
+            count
+        } else {
+            sol.loaded_count()
+        };
         out.set_totals(theta_loc, &deviation, &sol, force, loaded);
         (out.k_h_beta, out.line_load_max) = match self.slicing() {
             Some(sl) => face_load(&out.pairs, sl.count(), self.pair.face_width, force),
