@@ -34,6 +34,7 @@ impl Columns for MeshTable {
             Column::float("lste_um"),
             Column::int("loaded_pairs"),
             Column::float("face_load_factor"),
+            Column::float("k_h_beta"),
         ];
         for k in 1..=self.pair_columns {
             c.extend([
@@ -61,7 +62,8 @@ impl Rows<SweepPoint> for MeshTable {
             .float(r.nste * 1e6)
             .float(r.lste * 1e6)
             .int(r.loaded_pairs as i64)
-            .float(r.face_load_factor());
+            .float(r.face_load_factor())
+            .float(r.k_h_beta);
         // Tooth pairs (an unsliced pair's contacts are its tooth pairs, values unchanged).
         let pairs = r.tooth_pairs();
         for k in 0..self.pair_columns {

@@ -62,7 +62,11 @@ pub const MESH_COLUMN_DOCS: &[(&str, &str)] = &[
     ("loaded_pairs", "number of tooth pairs carrying load"),
     (
         "face_load_factor",
-        "largest line load over the mean line load F/(total length of the contact lines in the zone) (–; docs/model.md §22.6)",
+        "largest line load over the mean line load F/(total length of the contact lines in the zone) (–; docs/model.md §22.6): unsliced, pairs × the largest pair share; sliced, the largest slice value (not mesh-independent)",
+    ),
+    (
+        "k_h_beta",
+        "ISO 6336-1 face load factor K_Hβ = max w / mean w, w the load per unit face width summed over the contact lines, over b/20 face strips (–; 1 unsliced; docs/model.md §22.6)",
     ),
     (
         "s{k}_mm",
