@@ -18,15 +18,12 @@
 //! - the lead modifications and the misalignment as a gap at y_j (§22.5, [`crate::lead`]).
 
 use super::{
-    ContactZone, MeshGeometry, MeshPosition, PairResult, PositionResult, PreparedPair,
-    ToothCompliance, MAX_CONTACTS_IN_ZONE,
+    ContactZone, MeshGeometry, MeshPosition, PairResult, PreparedPair, ToothCompliance,
+    MAX_CONTACTS_IN_ZONE,
 };
-use crate::deviations::PreparedDeviations;
 use crate::geometry::{inv, GearPair, Side};
 use crate::lead::LeadModifications;
-use crate::solver::{ContactVec, Problem, Solution, SolveError, SolverOptions};
-
-use crate::stiffness::beam::BeamCompliance;
+use crate::solver::ContactVec;
 use crate::stiffness::hertz::{Law, PowerLaw};
 use smallvec::SmallVec;
 
@@ -125,6 +122,28 @@ impl FaceSlicing {
         self.width * (1.0 + self.tan_base_helix * self.tan_base_helix).sqrt()
     }
 
+    /// The part of slice j of the tooth pair whose contact line leaves the face end y = +W/2 at
+    /// s_k that lies on the path of contact s_A ≤ s(y) ≤ s_E, s(y) = s_k + (y − W/2) tan β_b:
+    /// its fraction of the slice width and its centre y_c; None for a spur slicing (tan β_b =
+    /// 0, a slice is wholly in or out).
+    fn on_path(&self, pair: &GearPair, s_k: f64, j: usize) -> Option<(f64, f64)> {
+        let t = self.tan_base_helix;
+        if t <= 0.0 {
+            return None;
+        }
+        let half = 0.5 * pair.face_width;
+        let (y0, y1) = (half + (pair.s_a - s_k) / t, half + (pair.s_e - s_k) / t);
+        let (c, hw) = (self.centres[j], 0.5 * self.width);
+        let (a, b) = ((c - hw).max(y0), (c + hw).min(y1));
+        if b <= a {
+            return Some((0.0, c));
+        }
+        if a == c - hw && b == c + hw {
+            return Some((1.0, c));
+        }
+        Some(((b - a) / self.width, 0.5 * (a + b)))
+    }
+
     /// Coupling stiffness between neighbouring slices of the tooth of `side` loaded at height h
     /// above its root circle: k_c = G_p/w, G_p = 2D(1.2 − 1.5ν)/h (N/m).
     fn neighbour_stiffness(&self, side: Side, height: f64) -> f64 {
@@ -132,6 +151,10 @@ impl FaceSlicing {
         self.pasternak[i] / (height.max(1e-9) * self.width)
     }
 }
+
+/// Smallest fraction of a slice's width in contact that is kept as a contact (below it the
+/// clipped contact carries nothing measurable and its law would be ill-conditioned).
+const MIN_CONTACT_FRACTION: f64 = 1e-6;
 
 /// Normal tooth thickness on the reference circle t = 2R(α2 − inv α_t) cos β (m): the plate
 /// thickness of the Pasternak parameter (transverse chordal thickness of the involute tooth,
@@ -183,17 +206,6 @@ pub fn chain_compliance(ground: &[f64], links: &[f64]) -> Vec<f64> {
     out
 }
 
-fn scaled(tc: ToothCompliance, factor: f64) -> ToothCompliance {
-    ToothCompliance {
-        beam: BeamCompliance {
-            bending: tc.beam.bending * factor,
-            shear: tc.beam.shear * factor,
-            axial: tc.beam.axial * factor,
-        },
-        fillet: tc.fillet * factor,
-    }
-}
-
 /// The slices of one tooth pair at a position.
 struct ToothPairSlices {
     /// Tooth-pair slot k (0 = the pair that entered last, −1 the one before A).
@@ -212,8 +224,9 @@ impl ToothPairSlices {
             .filter(|pr| pr.zone != ContactZone::OnPath)
     }
 
-    /// LOA-equivalent position of slice j's load point on the tooth of `side`: a corner's
-    /// own, else the slice's position on the line of action within the interpolation domain.
+    /// LOA-equivalent position of slice j's load point on the tooth of `side`: its contact's
+    /// own (a corner's load point, or s on the path), else the slice centre's position on the
+    /// line of action within the interpolation domain.
     fn load_point(
         &self,
         pp: &PreparedPair,
@@ -222,8 +235,8 @@ impl ToothPairSlices {
         side: Side,
         j: usize,
     ) -> f64 {
-        match self.corner(pairs, j) {
-            Some(pr) => pr.s_on(side),
+        match self.index[j] {
+            Some(i) => pairs[i].s_on(side),
             None => (self.s_k + (sl.centres[j] - 0.5 * pp.pair.face_width) * sl.tan_base_helix)
                 .clamp(pp.domain.0, pp.domain.1),
         }
@@ -266,6 +279,8 @@ impl PreparedPair {
             (0, 0.0)
         };
         let mut pairs: ContactVec<PairResult> = ContactVec::new();
+        // Fraction of each contact's slice width in contact (< 1 where the line ends at A or E).
+        let mut fractions: SmallVec<[f64; 64]> = SmallVec::new();
         let mut groups: Vec<ToothPairSlices> = Vec::new();
         for k in first..MAX_CONTACTS_IN_ZONE as i64 {
             let sk = p.s_a + p.pinion.base_radius * theta_loc + k as f64 * p.base_pitch;
@@ -276,7 +291,21 @@ impl PreparedPair {
             for (j, slot) in index.iter_mut().enumerate() {
                 let y = sl.centres[j];
                 let s = sk + (y - half) * sl.tan_base_helix;
-                let mut pr = if s < p.s_a - tol || s > p.s_e + tol {
+                // Without contact outside the path a helical slice's contact line ends at A and
+                // E: the part of the slice on the path (§22.2).
+                let clip = (!extended && sl.tan_base_helix > 0.0)
+                    .then(|| sl.on_path(p, sk, j))
+                    .flatten();
+                let mut pr = if let Some((fraction, _)) = clip {
+                    if fraction <= MIN_CONTACT_FRACTION {
+                        continue;
+                    }
+                    PairResult {
+                        mesh_index: k,
+                        s: s.clamp(p.s_a, p.s_e),
+                        ..PairResult::default()
+                    }
+                } else if s < p.s_a - tol || s > p.s_e + tol {
                     match extended.then(|| self.corner_contact(s, k)).flatten() {
                         Some(pr) => pr,
                         None => continue,
@@ -291,8 +320,16 @@ impl PreparedPair {
                 pr.slice = j as u16;
                 pr.face_position = y;
                 pr.lead_gap = sl.lead_gap[j];
-                pr.pinion = scaled(tooth(Side::Pinion, k, y, pr.s_on(Side::Pinion)), nf);
-                pr.gear = scaled(tooth(Side::Gear, k, y, pr.s_on(Side::Gear)), nf);
+                let mut fraction = 1.0;
+                if let Some((f, yc)) = clip.filter(|&(f, _)| f < 1.0) {
+                    // The clipped part's centre carries the contact: its s and lead gap.
+                    fraction = f;
+                    pr.s = (sk + (yc - half) * sl.tan_base_helix).clamp(p.s_a, p.s_e);
+                    pr.lead_gap = sl.lead.gap(yc, p.face_width);
+                }
+                fractions.push(fraction);
+                pr.pinion = tooth(Side::Pinion, k, y, pr.s_on(Side::Pinion)).scaled(nf);
+                pr.gear = tooth(Side::Gear, k, y, pr.s_on(Side::Gear)).scaled(nf);
                 *slot = Some(pairs.len());
                 pairs.push(pr);
             }
@@ -425,11 +462,18 @@ impl PreparedPair {
         // each slice's own position over its width (docs/model.md §22.3, §23.1).
         // A tip corner's law is scaled by its λ (§23.2).
         let weber = self.settings.contact == crate::stiffness::hertz::ContactModel::Weber;
+        // A clipped slice's contact works on its part of the width.
         let laws = pairs
             .iter()
-            .map(|pr| {
+            .zip(&fractions)
+            .map(|(pr, &fraction)| {
                 let law = if weber {
-                    self.law_at(pr.s, sl.width)
+                    self.law_at(pr.s, sl.width * fraction)
+                } else if fraction < 1.0 {
+                    Law::Power(PowerLaw::with_exponent(
+                        sl.law.c_h * fraction.powf(-sl.law.kappa),
+                        sl.law.kappa,
+                    ))
                 } else {
                     Law::Power(sl.law)
                 };
@@ -445,172 +489,36 @@ impl PreparedPair {
         }
     }
 
-    /// The equilibrium of the sliced contacts (docs/model.md §8 on every slice, §22): one law per
-    /// slice, the gap to δ_LSTE of every contact, and the loaded tooth pairs counted once.
-    pub(super) fn solve_sliced_into(
+    /// The sliced geometry of `geometry`'s position with the cracked teeth's slice compliances
+    /// (docs/model.md §19 with §22.5), when a cracked tooth is in mesh there; None otherwise (the
+    /// cached grid geometry is the healthy one). The slice coupling spreads the load over the
+    /// cracked and intact slices of that tooth with these compliances.
+    pub(super) fn cracked_slices(
         &self,
         geometry: &MeshGeometry,
         position: MeshPosition,
-        deviations: &PreparedDeviations,
-        force: f64,
-        out: &mut PositionResult,
-    ) -> Result<(), SolveError> {
-        // A cracked tooth in mesh: its slices' compliances at this position (the cached grid
-        // geometry is the healthy one).
-        let faulty;
-        let geometry = match (self.faults(), self.slicing()) {
-            (Some(f), Some(sl)) => {
-                let tooth_of = |side: Side, k: i64| {
-                    let (_, p, g) = self.slot_teeth(position.newest_mesh_index, k);
-                    match side {
-                        Side::Pinion => p,
-                        Side::Gear => g,
-                    }
-                };
-                let cracked = geometry.pairs.iter().any(|pr| {
-                    let k = pr.mesh_index;
-                    [Side::Pinion, Side::Gear]
-                        .iter()
-                        .any(|&side| f.is_cracked(side, tooth_of(side, k)))
-                });
-                if cracked {
-                    faulty =
-                        self.sliced_mesh_geometry_with(sl, geometry.theta_loc, &|side, k, y, s| {
-                            let healthy = self.tooth_compliance(side, s);
-                            f.slice_compliance(&self.pair, side, tooth_of(side, k), s, y, healthy)
-                                .unwrap_or(healthy)
-                        });
-                    &faulty
-                } else {
-                    geometry
-                }
+    ) -> Option<MeshGeometry> {
+        let (f, sl) = (self.faults()?, self.slicing()?);
+        let tooth_of = |side: Side, k: i64| {
+            let (_, p, g) = self.slot_teeth(position.newest_mesh_index, k);
+            match side {
+                Side::Pinion => p,
+                Side::Gear => g,
             }
-            _ => geometry,
         };
-        self.contacts_into(geometry, position, deviations, &mut out.pairs);
-        // Spalls and broken teeth: the slices they take out of contact (left out of the problem
-        // with their coupling rows and columns, reported unloaded) and a spall floor's gap.
-        let n = out.pairs.len();
-        let mut keep: SmallVec<[bool; 64]> = smallvec::smallvec![true; n];
-        if let Some(f) = self.faults().filter(|f| f.has_surface_faults()) {
-            for (i, pr) in out.pairs.iter_mut().enumerate() {
-                for side in [Side::Pinion, Side::Gear] {
-                    let tooth = match side {
-                        Side::Pinion => pr.pinion_tooth,
-                        Side::Gear => pr.gear_tooth,
-                    };
-                    let e = f.surface(
-                        &self.pair,
-                        side,
-                        tooth,
-                        pr.s_on(side),
-                        Some(pr.face_position),
-                    );
-                    keep[i] &= e.reachable;
-                    match side {
-                        Side::Pinion => pr.deviation_pinion += e.gap,
-                        Side::Gear => pr.deviation_gear += e.gap,
-                    }
-                }
-            }
-        }
-        let deviation: ContactVec<f64>;
-        let sol;
-        if keep.iter().all(|&k| k) {
-            deviation = out.pairs.iter().map(PairResult::deviation).collect();
-            sol = solve_slices(
-                &mut out.pairs,
-                &geometry.compliance,
-                &geometry.coupling,
-                &geometry.laws,
-                &deviation,
-                force,
-                &self.solver,
-            )?;
-        } else {
-            let idx: SmallVec<[usize; 64]> = (0..n).filter(|&i| keep[i]).collect();
-            if idx.is_empty() {
-                return Err(SolveError::Invalid(
-                    "no slice can touch at this position (a spall or a broken tooth takes every contact)",
-                ));
-            }
-            let m = idx.len();
-            let compliance: ContactVec<f64> = idx.iter().map(|&i| geometry.compliance[i]).collect();
-            let laws: ContactVec<Law> = idx.iter().map(|&i| geometry.laws[i]).collect();
-            let mut coupling: SmallVec<[f64; 36]> = smallvec::smallvec![0.0; m * m];
-            for (a, &i) in idx.iter().enumerate() {
-                for (b, &j) in idx.iter().enumerate() {
-                    coupling[a * m + b] = geometry.coupling[i * n + j];
-                }
-            }
-            let mut kept: ContactVec<PairResult> = idx.iter().map(|&i| out.pairs[i]).collect();
-            deviation = kept.iter().map(PairResult::deviation).collect();
-            sol = solve_slices(
-                &mut kept,
-                &compliance,
-                &coupling,
-                &laws,
-                &deviation,
-                force,
-                &self.solver,
-            )?;
-            for pr in out.pairs.iter_mut() {
-                pr.force = 0.0;
-                pr.load_share = 0.0;
-                pr.loaded = false;
-                pr.contact_deflection = 0.0;
-                pr.gap = None;
-            }
-            for (a, &i) in idx.iter().enumerate() {
-                out.pairs[i] = kept[a];
-            }
-        }
-        let mut loaded: SmallVec<[i64; 8]> = out
-            .pairs
-            .iter()
-            .filter(|pr| pr.loaded)
-            .map(|pr| pr.mesh_index)
-            .collect();
-        loaded.dedup();
-        out.set_totals(geometry.theta_loc, &deviation, &sol, force, loaded.len());
-        out.n_pairs = n;
-        Ok(())
-    }
-}
-
-/// The equilibrium of the sliced contacts `pairs` (their compliances, coupling, laws and gaps
-/// given): forces, contact deflections and each contact's remaining gap to δ_LSTE written back.
-fn solve_slices(
-    pairs: &mut [PairResult],
-    compliance: &[f64],
-    coupling: &[f64],
-    laws: &[Law],
-    deviation: &[f64],
-    force: f64,
-    options: &SolverOptions,
-) -> Result<Solution, SolveError> {
-    let n = pairs.len();
-    let problem = Problem {
-        compliance,
-        coupling,
-        deviation,
-        laws,
-        force,
-    };
-    let sol = super::slice_solver::solve_many(&problem, options)?;
-    super::apply_forces(pairs, laws, &sol, force);
-    for i in 0..n {
-        let mut moved = deviation[i] + pairs[i].contact_deflection + compliance[i] * pairs[i].force;
-        for j in (0..n).filter(|&j| j != i) {
-            moved += coupling[i * n + j] * pairs[j].force;
-        }
-        pairs[i].gap = Some(if pairs[i].loaded {
-            0.0
-        } else {
-            (moved - sol.lste).max(0.0)
+        let cracked = geometry.pairs.iter().any(|pr| {
+            [Side::Pinion, Side::Gear]
+                .iter()
+                .any(|&side| f.is_cracked(side, tooth_of(side, pr.mesh_index)))
         });
+        cracked.then(|| {
+            self.sliced_mesh_geometry_with(sl, geometry.theta_loc, &|side, k, y, s| {
+                let healthy = self.tooth_compliance(side, s);
+                f.slice_compliance(&self.pair, side, tooth_of(side, k), s, y, healthy)
+                    .unwrap_or(healthy)
+            })
+        })
     }
-    Ok(sol)
 }
 
 #[cfg(test)]
