@@ -235,6 +235,7 @@ pub fn state<'py>(py: Python<'py>, r: &RunResult) -> BindResult<Bound<'py, PyTup
         ("nste", r.nste.bind(py).as_any()),
         ("lste", r.lste.bind(py).as_any()),
         ("loaded_pairs", r.loaded_pairs.bind(py).as_any()),
+        ("k_h_beta", r.k_h_beta.bind(py).as_any()),
         ("pairs_in_zone", r.pairs_in_zone.bind(py).as_any()),
         ("force", r.force.bind(py).as_any()),
         ("lsr", r.lsr.bind(py).as_any()),
@@ -278,6 +279,9 @@ pub fn from_state(state: &Bound<'_, PyDict>) -> BindResult<RunResult> {
             .extract()
             .map_err(|e| BindError::Py(PyErr::from(e)))?,
         loaded_pairs: get("loaded_pairs")?
+            .extract()
+            .map_err(|e| BindError::Py(PyErr::from(e)))?,
+        k_h_beta: get("k_h_beta")?
             .extract()
             .map_err(|e| BindError::Py(PyErr::from(e)))?,
         pairs_in_zone: get("pairs_in_zone")?

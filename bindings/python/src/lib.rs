@@ -74,6 +74,10 @@ pub struct RunResult {
     /// Tooth pairs carrying load, shape (N,), int64.
     #[pyo3(get)]
     loaded_pairs: Py<PyArray1<i64>>,
+    /// ISO 6336-1 face load factor K_Hβ = max w / mean w over b/20 face strips (–), shape (N,);
+    /// 1 for an unsliced pair (docs/model.md §22.6).
+    #[pyo3(get)]
+    k_h_beta: Py<PyArray1<f64>>,
     /// Tooth pairs in the theoretical contact zone, shape (N,), int64.
     #[pyo3(get)]
     pairs_in_zone: Py<PyArray1<i64>>,
@@ -123,6 +127,7 @@ impl RunResult {
             ("k_mesh", &c.k_mesh),
             ("nste", &c.nste),
             ("lste", &c.lste),
+            ("k_h_beta", &c.k_h_beta),
             ("force", &c.force),
             ("lsr", &c.lsr),
         ] {
@@ -134,6 +139,7 @@ impl RunResult {
             nste: c.nste.into_pyarray(py).unbind(),
             lste: c.lste.into_pyarray(py).unbind(),
             loaded_pairs: c.loaded_pairs.into_pyarray(py).unbind(),
+            k_h_beta: c.k_h_beta.into_pyarray(py).unbind(),
             pairs_in_zone: c.pairs_in_zone.into_pyarray(py).unbind(),
             force: array2(py, c.force, n, p)?,
             lsr: array2(py, c.lsr, n, p)?,

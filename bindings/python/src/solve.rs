@@ -27,6 +27,8 @@ pub struct Columns {
     pub lste: Vec<f64>,
     /// Pairs carrying load.
     pub loaded_pairs: Vec<i64>,
+    /// ISO 6336-1 K_Hβ over b/20 face strips (1 unsliced; docs/model.md §22.6).
+    pub k_h_beta: Vec<f64>,
     /// Pairs in the theoretical zone.
     pub pairs_in_zone: Vec<i64>,
     /// F_k (N), row-major positions × pair_columns, 0 outside the zone.
@@ -51,6 +53,7 @@ impl Columns {
             nste: Vec::with_capacity(cap),
             lste: Vec::with_capacity(cap),
             loaded_pairs: Vec::with_capacity(cap),
+            k_h_beta: Vec::with_capacity(cap),
             pairs_in_zone: Vec::with_capacity(cap),
             force: Vec::with_capacity(cap * pair_columns),
             lsr: Vec::with_capacity(cap * pair_columns),
@@ -67,6 +70,7 @@ impl Columns {
         self.nste.push(r.nste);
         self.lste.push(r.lste);
         self.loaded_pairs.push(r.loaded_pairs as i64);
+        self.k_h_beta.push(r.k_h_beta);
         // Per tooth pair (a sliced pair's contacts summed; unsliced: the contacts unchanged).
         let pairs = r.tooth_pairs();
         self.pairs_in_zone.push(pairs.len() as i64);

@@ -104,7 +104,7 @@ fn tolerance_study<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'
     let prepared = py.detach(|| analysis.prepare());
     // The engine's study (every sample through the sweep driver), as the CLI runs it.
     let result =
-        py.detach(|| gearmesh::tolerance::run_study(&analysis, &prepared, &study, true))?;
+        py.detach(|| gearmesh::monte_carlo::run_study(&analysis, &prepared, &study, true))?;
     let mut csv = Vec::new();
     gearmesh_report::table::write_all(
         &mut csv,

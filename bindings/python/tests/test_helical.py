@@ -30,9 +30,19 @@ def test_helical_keys_reach_the_engine():
     assert s["overlap_ratio"] == pytest.approx(1.076189, abs=1e-6)
     assert s["contact_ratio"] == pytest.approx(1.455614, abs=1e-6)
     assert s["total_contact_ratio"] == pytest.approx(2.531803, abs=1e-6)
-    assert s["settings"]["slices"] == 30
+    assert s["settings"]["slices"] == 40
     assert s["geometry"]["helix"]["normal_module_mm"] == pytest.approx(2.5)
     assert s["face_load_factor_max"] > 1.0
+    # K_Hβ per position over b/20 strips, its largest in the summary; ISO 6336-1 method C beside
+    # it (crowned: B2 = 0.5; aligned: F_βx = F_βx,min = 0.005 F_m/b, docs/model.md §22.6).
+    assert res.k_h_beta.shape == res.k_mesh.shape
+    assert np.all(res.k_h_beta >= 1.0)
+    assert s["k_h_beta_max"] == pytest.approx(res.k_h_beta.max(), rel=1e-12)
+    iso = s["iso6336"]["method_c_face_load"]
+    assert iso["b2"] == 0.5
+    assert iso["f_beta_x_um"] == pytest.approx(0.005 * iso["line_load_n_per_mm"], rel=1e-12)
+    assert s["iso6336"]["k_h_beta"] == pytest.approx(
+        1.0 + iso["f_beta_y_um"] * iso["c_gamma_beta"] / (2.0 * iso["line_load_n_per_mm"]), rel=1e-12)
     # The per-pair arrays are per tooth pair: their forces sum to F = T0/R_bp at every position.
     rbp = s["geometry"]["pinion"]["base_radius_mm"] * 1e-3
     assert np.allclose(res.force.sum(axis=1), 150.0 / rbp, rtol=1e-10)

@@ -49,7 +49,7 @@ def test_a_helical_ring_is_sliced():
     cfg["pair"]["helix_angle_deg"] = 15.0
     res = gearmesh.run(cfg)
     assert res.summary["overlap_ratio"] > 0.0
-    assert res.summary["settings"]["slices"] == 30
+    assert res.summary["settings"]["slices"] == 40
     assert np.all(res.k_mesh > 0)
 
 

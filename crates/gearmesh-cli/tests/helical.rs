@@ -81,3 +81,32 @@ fn the_helical_example_writes_slices_pairs_and_the_pattern() {
         assert!((total - force).abs() < 1e-6 * force);
     }
 }
+
+#[test]
+fn summary_and_check_carry_the_iso_method_c_face_load_factor() {
+    // The Table 1 pair misaligned by f_ma = 15 µm at 40 N·m: F_m/b = 100 N/mm,
+    // c_γβ = 0.85 × 20.88173 N/(mm·µm), x = F_βy c_γβ/(F_m/b) = 2.662421 > 2, so
+    // K_Hβ = √(2x) = 2.307562 (ISO 6336-1:2019 Eq. 42; hand value, docs/model.md §22.6).
+    let dir = tempfile::tempdir().unwrap();
+    let input = format!(
+        "{}\n[pair.misalignment]\nslope_um = 15.0\n[sweep]\npositions_per_cycle = 4\n",
+        common::TABLE1
+    );
+    std::fs::write(dir.path().join("m.toml"), input).unwrap();
+    let out = gearmesh(&["run", "m.toml", "-o", "out"], dir.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let k = summary["iso6336"]["k_h_beta"].as_f64().unwrap();
+    assert!((k - 2.307562).abs() < 1e-5, "{k}");
+    assert_eq!(summary["iso6336"]["method_c_face_load"]["b2"], 1.0);
+    let check = gearmesh(&["check", "m.toml"], dir.path());
+    assert!(check.status.success(), "{}", text(&check.stderr));
+    assert!(
+        text(&check.stdout).contains("ISO 6336-1 method C: K_Hβ = 2.3076"),
+        "{}",
+        text(&check.stdout)
+    );
+}

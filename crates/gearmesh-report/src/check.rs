@@ -25,6 +25,7 @@ pub fn report_json(loaded: &Loaded) -> serde_json::Value {
                 "positions": a.sweep().len(),
                 "settings": a.settings(),
                 "iso6336_method_b": gearmesh::iso6336::method_b(a.pair(), a.torque()),
+                "iso6336_method_c_face_load": a.iso_face_load_factor(),
                 "warnings": a.check_warnings(&prepared),
             })
         })
@@ -265,6 +266,17 @@ fn load_text(s: &mut String, v: &Variant) {
             cgb * a.pair().face_width * 1e9
         );
     }
+    let kc = a.iso_face_load_factor();
+    let _ = writeln!(
+        s,
+        "  ISO 6336-1 method C: K_Hβ = {:.4} (f_ma = {:.2} µm, B2 = {}, F_βy = F_βx = {:.2} µm, c_γβ = {:.2} N/(mm·µm), F_m/b = {:.1} N/mm; K_A = K_v = 1, no running-in)",
+        kc.k_h_beta,
+        kc.f_ma_um,
+        kc.b2,
+        kc.f_beta_y_um,
+        kc.c_gamma_beta,
+        kc.line_load_n_per_mm
+    );
     let warnings = a.check_warnings(&a.prepare());
     if warnings.is_empty() {
         s.push_str("  warnings: none\n");

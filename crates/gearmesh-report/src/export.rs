@@ -224,6 +224,14 @@ pub fn summary_json(
         serde_json::to_value(analysis.settings())?,
     );
     obj.insert("geometry".into(), geometry_json(analysis.pair()));
+    obj.insert(
+        "iso6336".into(),
+        serde_json::json!({
+            "method_b": gearmesh::iso6336::method_b(analysis.pair(), analysis.torque()),
+            "k_h_beta": analysis.iso_face_load_factor().k_h_beta,
+            "method_c_face_load": analysis.iso_face_load_factor(),
+        }),
+    );
     obj.insert("warnings".into(), serde_json::to_value(warnings)?);
     obj.insert("input".into(), serde_json::to_value(input)?);
     obj.insert(
@@ -378,8 +386,8 @@ impl Columns for ToleranceTable {
     }
 }
 
-impl Rows<gearmesh::tolerance::SampleResult> for ToleranceTable {
-    fn rows(&self, s: &gearmesh::tolerance::SampleResult, chunk: &mut Chunk) {
+impl Rows<gearmesh::monte_carlo::SampleResult> for ToleranceTable {
+    fn rows(&self, s: &gearmesh::monte_carlo::SampleResult, chunk: &mut Chunk) {
         let mut row = chunk.row();
         row.int(s.index as i64);
         for &v in &s.values {

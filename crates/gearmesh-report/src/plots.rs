@@ -261,7 +261,7 @@ fn histogram<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     values: &[f64],
     scale: f64,
-    stats: &gearmesh::tolerance::Distribution1,
+    stats: &gearmesh::monte_carlo::Distribution1,
     x_desc: &str,
     unit: &str,
 ) -> Result<()>

@@ -17,7 +17,7 @@ pub fn run(
     let prepared = a.prepare();
     progress.start(study.samples() as u64, "samples");
     let result =
-        gearmesh::tolerance::run_study_with_progress(a, &prepared, study, true, &mut |n| {
+        gearmesh::monte_carlo::run_study_with_progress(a, &prepared, study, true, &mut |n| {
             progress.advance(n as u64)
         })
         .map_err(|e| anyhow::anyhow!("tolerance study: {e}"))?;

@@ -270,7 +270,7 @@ fn tolerance(c: &mut Criterion) {
     let prepared = a.prepare();
     let mut g = c.benchmark_group(format!("tolerance_{samples}_samples_x_360_positions"));
     g.sample_size(10);
-    let study_run = || gearmesh::tolerance::run_study(&a, &prepared, &study, true).unwrap();
+    let study_run = || gearmesh::monte_carlo::run_study(&a, &prepared, &study, true).unwrap();
     g.bench_function("parallel (all cores)", |b| b.iter(study_run));
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)

@@ -120,6 +120,19 @@ impl Analysis {
         &self.lead
     }
 
+    /// ISO 6336-1:2019 method C K_Hβ of this pair ([`crate::iso6336::face_load_factor_c`]): the
+    /// misalignment as f_ma, B2 from the lead modifications of either gear.
+    pub fn iso_face_load_factor(&self) -> crate::iso6336::FaceLoadFactorC {
+        let (p, g) = (self.lead.pinion(), self.lead.gear());
+        crate::iso6336::face_load_factor_c(
+            &self.pair,
+            self.torque,
+            self.lead.misalignment(),
+            p.crowning > 0.0 || g.crowning > 0.0,
+            p.end_relief > 0.0 || g.end_relief > 0.0,
+        )
+    }
+
     /// The healthy twin: the same analysis with every tooth fault removed. Still valid: the
     /// faults only add to what the checks accepted (the input without its `crack`, `spall` and
     /// `broken_tooth` tables validates to the same analysis, tested).

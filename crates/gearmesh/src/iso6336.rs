@@ -162,6 +162,72 @@ pub fn method_b(pair: &GearPair, torque: f64) -> IsoStiffness {
     }
 }
 
+/// Helix-modification factor B2 of ISO 6336-1:2019 Table 7 (Eq. 50) on the mesh misalignment f_ma:
+/// 1 without lead modification, 0.5 with crowning (with or without end relief), 0.7 with end
+/// relief only. gearmesh has no helix correction or shaft bending (f_sh = 0), so B1 does not enter.
+pub fn helix_modification_factor(crowned: bool, end_relieved: bool) -> f64 {
+    match (crowned, end_relieved) {
+        (true, _) => 0.5,
+        (false, true) => 0.7,
+        (false, false) => 1.0,
+    }
+}
+
+/// ISO 6336-1:2019 method C face load factor K_Hβ and the quantities it is built from.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FaceLoadFactorC {
+    /// Mesh misalignment f_ma: the given `[pair.misalignment] slope_um` (µm).
+    pub f_ma_um: f64,
+    /// B2 of Table 7 ([`helix_modification_factor`]).
+    pub b2: f64,
+    /// Initial equivalent misalignment F_βx = max(B2 f_ma, F_βx,min) (µm), F_βx,min = 0.005 F_m/b.
+    pub f_beta_x_um: f64,
+    /// Effective equivalent misalignment F_βy = F_βx − y_β with y_β = 0 (no running-in) (µm).
+    pub f_beta_y_um: f64,
+    /// c_γβ = 0.85 c_γα (N/(mm·µm)).
+    pub c_gamma_beta: f64,
+    /// F_m/b = F_t K_A K_v/b with K_A = K_v = 1 (N/mm).
+    pub line_load_n_per_mm: f64,
+    /// K_Hβ: 1 + F_βy c_γβ/(2F_m/b) up to 2 (Eq. 41), √(2F_βy c_γβ/(F_m/b)) beyond (Eq. 42).
+    pub k_h_beta: f64,
+}
+
+/// ISO 6336-1:2019 method C (§7.6) K_Hβ of `pair` under pinion torque `torque` (N·m) with the
+/// mesh misalignment `f_ma` (m) and the lead modifications: F_βx = B2 f_ma (Eq. 50 with f_sh = 0,
+/// B2 from Table 7), at least F_βx,min = 0.005 F_m/b µm (Eq. 51, the 0.5 f_Hβ bound not applied:
+/// gearmesh has no helix tolerance), F_βy = F_βx (y_β = 0: the model's flanks are not run in),
+/// c_γβ = 0.85 c_γα ([`method_b`]), then Eq. 41/42 (docs/model.md §22.6).
+pub fn face_load_factor_c(
+    pair: &GearPair,
+    torque: f64,
+    f_ma: f64,
+    crowned: bool,
+    end_relieved: bool,
+) -> FaceLoadFactorC {
+    let iso = method_b(pair, torque);
+    let line_load = iso.line_load_n_per_mm;
+    let c_gamma_beta = 0.85 * iso.c_mesh;
+    let f_ma_um = f_ma.abs() * 1e6;
+    let b2 = helix_modification_factor(crowned, end_relieved);
+    let f_beta_x_um = (b2 * f_ma_um).max(0.005 * line_load);
+    let f_beta_y_um = f_beta_x_um;
+    let x = f_beta_y_um * c_gamma_beta / line_load;
+    let k_h_beta = if x <= 2.0 {
+        1.0 + 0.5 * x
+    } else {
+        (2.0 * x).sqrt()
+    };
+    FaceLoadFactorC {
+        f_ma_um,
+        b2,
+        f_beta_x_um,
+        f_beta_y_um,
+        c_gamma_beta,
+        line_load_n_per_mm: line_load,
+        k_h_beta,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -222,5 +288,27 @@ mod tests {
             + 0.00529 * 0.25
             + 0.00182 * 0.25;
         assert!((q - hand).abs() < 1e-15);
+    }
+    #[test]
+    fn method_c_face_load_factor_by_hand() {
+        // Table 1 pair at 40 N·m: F_m/b = 100 N/mm, c_γα = 20.88173 (above), c_γβ = 17.74947.
+        // 10 µm, no modification: x = 10·17.74947/100 = 1.774947 ≤ 2, K_Hβ = 1.8874735 (Eq. 41).
+        let a = table1();
+        let k = face_load_factor_c(a.pair(), 40.0, 10e-6, false, false);
+        assert!((k.c_gamma_beta - 0.85 * 20.88173).abs() < 1e-4, "{k:?}");
+        assert!((k.k_h_beta - 1.8874735).abs() < 1e-5, "{k:?}");
+        // 15 µm: x = 2.662421 > 2, K_Hβ = √5.324842 = 2.307562 (Eq. 42); the two branches meet
+        // at x = 2 (K_Hβ = 2 on both).
+        let k = face_load_factor_c(a.pair(), 40.0, 15e-6, false, false);
+        assert!((k.k_h_beta - 2.307562).abs() < 1e-5, "{k:?}");
+        // Crowned: B2 = 0.5 halves F_βx (15 → 7.5 µm): K_Hβ = 1 + 7.5·17.74947/200 = 1.665605.
+        let k = face_load_factor_c(a.pair(), 40.0, 15e-6, true, false);
+        assert_eq!(k.f_beta_x_um, 7.5);
+        assert!((k.k_h_beta - 1.665605).abs() < 1e-5, "{k:?}");
+        // Aligned: F_βx,min = 0.005·100 = 0.5 µm, K_Hβ = 1 + 0.5·17.74947/200 = 1.0443737.
+        let k = face_load_factor_c(a.pair(), 40.0, 0.0, false, false);
+        assert_eq!(k.f_beta_x_um, 0.5);
+        assert!((k.k_h_beta - 1.0443737).abs() < 1e-6, "{k:?}");
+        assert_eq!(helix_modification_factor(false, true), 0.7);
     }
 }

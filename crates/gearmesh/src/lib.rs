@@ -50,6 +50,7 @@ pub mod keys;
 pub mod lead;
 pub mod mesh_cycle;
 pub mod model;
+pub mod monte_carlo;
 pub mod numerics;
 pub mod problems;
 pub mod solver;
@@ -73,11 +74,12 @@ pub use mesh_cycle::{ExtendedContactSummary, PositionError, Span, Summary, Sweep
 pub use model::{
     ContactZone, MeshPosition, ModelSettings, PairResult, PositionResult, PreparedPair, Warning,
 };
+pub use monte_carlo::ToleranceResult;
 pub use problems::{InputError, InputProblem};
 pub use solver::{ContactVec, SolveError, SolverOptions, StopReason};
 pub use spec::{parse_toml, InputSpec};
 pub use stiffness::hertz::{ContactLaw, Law, PowerLaw, WeberLaw};
-pub use tolerance::{ToleranceResult, ToleranceSpec, ToleranceStudy};
+pub use tolerance::{ToleranceSpec, ToleranceStudy};
 
 /// Anything that can go wrong in the engine.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -375,7 +375,7 @@ impl PreparedPair {
             };
             // Texts (and the suggestion of the other fillet fit): stiffness::fits::fit_range_warning.
             if !pg.fillet.in_fitted_range {
-                w.push(crate::stiffness::fits::fit_range_warning(
+                w.push(crate::stiffness::foundation::fit_range_warning(
                     name,
                     g,
                     self.settings.fillet,
@@ -383,7 +383,7 @@ impl PreparedPair {
                 ));
             }
             if self.settings.coupling && !pg.coupling.in_fitted_range {
-                w.push(crate::stiffness::fits::fit_range_warning(
+                w.push(crate::stiffness::foundation::fit_range_warning(
                     name,
                     g,
                     self.settings.fillet,

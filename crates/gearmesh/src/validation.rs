@@ -58,7 +58,7 @@ pub fn tip_thickness(gear: &Gear) -> f64 {
 }
 
 pub use crate::geometry::zero_backlash_pressure_angle;
-pub use crate::stiffness::fits::fit_range_warning;
+pub use crate::stiffness::foundation::fit_range_warning;
 
 /// The zero-backlash centre distance a0 = (R_bp + R_bg)/cos α_w0 (m); (R_bg − R_bp)/cos α_w0 for
 /// an internal gear.

@@ -636,7 +636,7 @@ vary = [{{ parameter = "pinion.tip_relief.amplitude_um", distribution = "uniform
     let study = |t: &str| {
         let a = Analysis::from_toml(t).unwrap();
         let st = a.tolerance().cloned().unwrap();
-        gearmesh::tolerance::run_study(&a, &a.prepare(), &st, false).unwrap()
+        gearmesh::monte_carlo::run_study(&a, &a.prepare(), &st, false).unwrap()
     };
     let healthy = study(&text(""));
     let cracked = study(&text("[pinion.crack]\ntooth = 1\ndepth_mm = 0.5"));

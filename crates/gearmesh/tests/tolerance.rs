@@ -1,7 +1,8 @@
 //! Tolerance studies: determinism, parallel = serial bit for bit, the sampled distributions, and
 //! the validation of `[tolerance]`.
 
-use gearmesh::tolerance::{normal_cdf, run_study, SampleStream, MIN_NORMAL_BAND_MASS};
+use gearmesh::monte_carlo::run_study;
+use gearmesh::tolerance::{normal_cdf, SampleStream, MIN_NORMAL_BAND_MASS};
 use gearmesh::{Analysis, InputSpec};
 
 const TEXT: &str = r#"
@@ -66,7 +67,7 @@ fn a_sample_equals_a_plain_run_with_its_drawn_values() {
     let a = Analysis::from_toml(TEXT).unwrap();
     let study = a.tolerance().cloned().unwrap();
     let p = a.prepare();
-    let r = gearmesh::tolerance::run_sample(&a, &p, &study, 5).unwrap();
+    let r = gearmesh::monte_carlo::run_sample(&a, &p, &study, 5).unwrap();
     // Re-run through the ordinary path with the sample's deviations.
     let (dev, values) = study.sample(a.deviations(), 5);
     assert_eq!(values, r.values);

@@ -34,6 +34,9 @@ class Result:
     def loaded_pairs(self) -> npt.NDArray[np.int64]:
         """Tooth pairs carrying load, shape (N,)."""
     @property
+    def k_h_beta(self) -> npt.NDArray[np.float64]:
+        """ISO 6336-1 K_Hβ over b/20 face strips (–), shape (N,); 1 for an unsliced pair."""
+    @property
     def pairs_in_zone(self) -> npt.NDArray[np.int64]:
         """Tooth pairs in the theoretical contact zone, shape (N,)."""
     @property

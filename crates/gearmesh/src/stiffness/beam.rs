@@ -22,6 +22,34 @@ impl BeamCompliance {
     }
 }
 
+/// Factors on the healthy integrands of a section of half thickness h_x with the crack tip at
+/// h_q: [bending, shear, axial] = [8h_x³/(h_q + h_x)³, 2h_x/(h_q + h_x), 2h_x/(h_q + h_x)] when
+/// h_x > h_q, else 1 (Chen & Shao 2011; the ratio of the intact to the reduced I_x and A_x).
+/// h_q may be negative (a crack past the centre line, Mohammed et al. 2013); the caller keeps
+/// h_q + h_x > 0 ([`crate::stiffness::crack::max_crack_depth`]).
+#[inline]
+pub fn section_factors(hx: f64, hq: f64) -> [f64; 3] {
+    if hx > hq {
+        let r = 2.0 * hx / (hq + hx);
+        [r * r * r, r, r]
+    } else {
+        [1.0; 3]
+    }
+}
+
+/// Integrands per unit dy, without 1/(EW): [bending, shear, axial] at centre-line coordinate y
+/// with half thickness h.
+#[inline]
+pub(crate) fn section_integrand(y: f64, h: f64, rb: f64, alpha1: f64, nu: f64) -> [f64; 3] {
+    let (s1, c1) = alpha1.sin_cos();
+    let arm = rb - y * c1;
+    [
+        3.0 * arm * arm / (2.0 * h * h * h),
+        1.2 * (1.0 + nu) * c1 * c1 / h,
+        s1 * s1 / (2.0 * h),
+    ]
+}
+
 /// Integrands of the involute part in the variable α ∈ [−α1, α_top], without the factor 1/(EW):
 /// bending 3{1 + cos α1[(α2 − α) sin α − cos α]}² (α2 − α) cos α / (2[sin α + (α2 − α) cos α]³),
 /// shear 1.2(1 + ν)(α2 − α) cos α cos²α1 / [sin α + (α2 − α) cos α],

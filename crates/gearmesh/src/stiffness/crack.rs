@@ -98,20 +98,7 @@ pub fn max_crack_depth(gear: &Gear, angle: f64) -> f64 {
         / angle.sin()
 }
 
-/// Factors on the healthy integrands of a section of half thickness h_x with the crack tip at
-/// h_q: [bending, shear, axial] = [8h_x³/(h_q + h_x)³, 2h_x/(h_q + h_x), 2h_x/(h_q + h_x)] when
-/// h_x > h_q, else 1 (Chen & Shao 2011; the ratio of the intact to the reduced I_x and A_x).
-/// h_q may be negative (a crack past the centre line, Mohammed et al. 2013); the caller keeps
-/// h_q + h_x > 0 ([`max_crack_depth`]).
-#[inline]
-pub fn section_factors(hx: f64, hq: f64) -> [f64; 3] {
-    if hx > hq {
-        let r = 2.0 * hx / (hq + hx);
-        [r * r * r, r, r]
-    } else {
-        [1.0; 3]
-    }
-}
+pub use crate::stiffness::beam::section_factors;
 
 /// Involute parameter α_g ∈ [−α1, min(0, α_top)] where the flank's half thickness
 /// h_x = R_b[sin α + (α2 − α) cos α] equals h_q (h_x grows with α for α < 0), by bisection;

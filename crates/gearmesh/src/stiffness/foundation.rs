@@ -87,3 +87,75 @@ pub fn fillet_compliance(
     let tan1 = alpha1.tan();
     cos1 * cos1 / (w * e) * (c.l * r * r + c.m * r + c.p * (1.0 + c.q * tan1 * tan1))
 }
+
+/// The `fillet_fit_range` and `coupling_fit_range` warning texts: what lies outside which fit,
+/// what that means for the numbers, and — for the fillet foundation under the Xie et al. fit —
+/// that `model.fillet = "sainsot2004"` covers the gear when its wider domain does.
+///
+/// gearmesh does not switch fits by itself: the two fits give different compliances inside
+/// both domains, so a silent switch would change results with the geometry; the warning says
+/// when the other fit is the better choice and the user decides (docs/input.md).
+pub fn fit_range_warning(
+    name: &str,
+    gear: &crate::geometry::Gear,
+    fillet: FilletModel,
+    coupling: bool,
+) -> crate::problems::Warning {
+    let (hf, tf) = (gear.hf(), gear.theta_f);
+    let (fit, hr, tr) = match (coupling, fillet) {
+        (true, _) => (
+            "gear-body coupling fit of Xie et al. (2018)",
+            fits::XIE_HF,
+            fits::XIE_THETA_F,
+        ),
+        (false, FilletModel::Xie2018) => (
+            "fillet-foundation fit of Xie et al. (2018, model.fillet = \"xie2018\")",
+            fits::XIE_HF,
+            fits::XIE_THETA_F,
+        ),
+        (false, FilletModel::Sainsot2004) => (
+            "fillet-foundation fit of Sainsot et al. (2004)",
+            fits::SAINSOT_HF,
+            fits::SAINSOT_THETA_F,
+        ),
+    };
+    let r = |x: f64| format!("{}", (x * 1e4).round() / 1e4);
+    let hf_words = if gear.internal {
+        "hf = R_f/(2R_f − R_o)"
+    } else {
+        "hf = R_f/r_int"
+    };
+    let hf_meaning = if gear.internal {
+        "the ring's root radius over that of the external gear with the same rim thickness, docs/model.md §24.3"
+    } else {
+        "the root radius over the bore radius"
+    };
+    let mut message = format!(
+        "{name}: {hf_words} = {} and θf = {} rad ({hf_meaning}, and half the angle of the tooth at its root) lie outside the {fit} ({} ≤ hf ≤ {}, {} ≤ θf ≤ {}); its polynomial is extrapolated there, so the {} compliance is less certain than inside the fitted range (the rest of the model is unaffected)",
+        r(hf),
+        r(tf),
+        hr.0,
+        hr.1,
+        tr.0,
+        tr.1,
+        if coupling { "coupling" } else { "fillet-foundation" },
+    );
+    let sainsot_covers = in_domain(hf, tf, fits::SAINSOT_HF, fits::SAINSOT_THETA_F);
+    if !coupling && fillet == FilletModel::Xie2018 && sainsot_covers {
+        message.push_str(
+            "; this gear lies inside the fit of Sainsot et al. (2004, 1.4 ≤ hf ≤ 7, 0.01 ≤ θf ≤ 0.12): set model.fillet = \"sainsot2004\" to use a fit that covers it",
+        );
+    } else if coupling {
+        message.push_str(
+            "; where the extrapolated fit would turn negative it is taken as zero (coupling through the body can only soften the mesh); no other coupling fit is available (model.coupling = false leaves coupling out)",
+        );
+    }
+    crate::problems::Warning {
+        code: if coupling {
+            "coupling_fit_range"
+        } else {
+            "fillet_fit_range"
+        },
+        message,
+    }
+}

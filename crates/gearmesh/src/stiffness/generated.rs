@@ -18,20 +18,9 @@
 
 use crate::geometry::{Gear, GeneratedTooth, RootForm};
 use crate::numerics::quadrature::Integrator;
-use crate::stiffness::beam::{beam_compliance as chen_shao_beam, BeamCompliance};
-
-/// Integrands per unit dy, without 1/(EW): [bending, shear, axial] at centre-line coordinate y
-/// with half thickness h.
-#[inline]
-pub(crate) fn integrand(y: f64, h: f64, rb: f64, alpha1: f64, nu: f64) -> [f64; 3] {
-    let (s1, c1) = alpha1.sin_cos();
-    let arm = rb - y * c1;
-    [
-        3.0 * arm * arm / (2.0 * h * h * h),
-        1.2 * (1.0 + nu) * c1 * c1 / h,
-        s1 * s1 / (2.0 * h),
-    ]
-}
+use crate::stiffness::beam::{
+    beam_compliance as chen_shao_beam, section_integrand, BeamCompliance,
+};
 
 /// The two parts of the generated tooth's beam integrals (without 1/(EW)): involute (load
 /// point to form circle) and fillet (form circle to the root-circle tangency).
@@ -46,12 +35,12 @@ pub fn beam_integrals<I: Integrator>(
     let inv_part = |a: f64| {
         let p = tooth.involute_point(a);
         let jac = rb * (alpha2 - a) * a.cos();
-        integrand(p[1], p[0], rb, alpha1, nu).map(|v| v * jac)
+        section_integrand(p[1], p[0], rb, alpha1, nu).map(|v| v * jac)
     };
     let involute = rule.integrate(&inv_part, -alpha1, tooth.alpha_form);
     let fil_part = |phi: f64| {
         let (q, dq) = tooth.fillet_point(phi);
-        integrand(q[1], q[0], rb, alpha1, nu).map(|v| v * dq[1])
+        section_integrand(q[1], q[0], rb, alpha1, nu).map(|v| v * dq[1])
     };
     // Integrated from the form circle (thinner end) to the root; dy/dφ > 0, so negate.
     let fillet = rule

@@ -21,9 +21,7 @@
 
 use crate::geometry::{Gear, RootForm};
 use crate::numerics::quadrature::Integrator;
-use crate::stiffness::beam::BeamCompliance;
-use crate::stiffness::crack::section_factors;
-use crate::stiffness::generated::integrand;
+use crate::stiffness::beam::{section_factors, section_integrand, BeamCompliance};
 
 /// The integrand of the ring tooth at roll angle t per unit dt, without 1/(EW), and the section's
 /// half thickness h.
@@ -34,7 +32,7 @@ fn ring_integrand(gear: &Gear, t: f64, alpha1: f64) -> ([f64; 3], f64) {
     let x = rb * (c + t * s);
     let h = rb * (s - t * c);
     (
-        integrand(x, h, rb, alpha1, gear.poisson_ratio).map(|v| v * rb * t * c),
+        section_integrand(x, h, rb, alpha1, gear.poisson_ratio).map(|v| v * rb * t * c),
         h,
     )
 }
