@@ -1093,14 +1093,56 @@ where
     Ok(())
 }
 
+/// The most frequent value of `xs` (the smallest of equally frequent ones); None when empty.
+fn mode(xs: impl Iterator<Item = u32>) -> Option<u32> {
+    let mut counts = std::collections::BTreeMap::new();
+    for x in xs {
+        *counts.entry(x).or_insert(0usize) += 1;
+    }
+    counts
+        .into_iter()
+        .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
+        .map(|(x, _)| x)
+}
+
+/// The age in mesh cycles of each pair of the first cycle, from its pinion tooth: 0 for the
+/// pair that entered at the cycle's start (the most frequent first pair of the zone), 1 for the
+/// one before it (the most frequent second), and so on. A helical pair's entering contact has no
+/// length at the cycle's first position, so position and zone index alone would misplace it.
+fn slot_ages(c: &crate::runner::Samples, z_p: u32) -> Vec<gearmesh::ContactVec<usize>> {
+    let newest = mode(c.pinion_tooth.iter().filter_map(|t| t.first().copied()));
+    let second = mode(c.pinion_tooth.iter().filter_map(|t| t.get(1).copied()));
+    let z = i64::from(z_p.max(1));
+    let forward = match (newest, second) {
+        (Some(n), Some(s)) => (i64::from(s) - i64::from(n)).rem_euclid(z) == 1,
+        _ => true,
+    };
+    let n = i64::from(newest.unwrap_or(1));
+    c.pinion_tooth
+        .iter()
+        .map(|teeth| {
+            teeth
+                .iter()
+                .map(|&t| {
+                    let d = i64::from(t) - n;
+                    (if forward { d } else { -d }).rem_euclid(z) as usize
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// The load share of one tooth pair over its whole engagement, from its entry at A (θ = 0) to
-/// its exit at E (θ = ε·2π/z_p): in mesh cycle j it is pair j+1 of the zone (docs/model.md
-/// conventions), so it is assembled from the first cycle, which repeats.
+/// its exit (θ = ε_γ·2π/z_p; at E for a spur pair, at E on the far face end for a helical one):
+/// in mesh cycle j it is the pair of the first cycle that entered j cycles before it
+/// ([`slot_ages`]; docs/model.md conventions), so it is assembled from the first cycle, which
+/// repeats. A position where that pair has no contact gives 0.
 pub fn engagement(v: &VariantResult) -> (Vec<f64>, Vec<f64>, Vec<u8>) {
     let c = &v.cycle;
     let cycle_deg = v.cycle_angle.to_degrees();
-    let exit = v.contact_ratio * cycle_deg;
+    let exit = v.total_contact_ratio * cycle_deg;
     let (mut xs, mut ys, mut loaded) = (Vec::new(), Vec::new(), Vec::new());
+    let ages = slot_ages(c, v.teeth.0);
     // At most about MAX_TRACE_POINTS points over the cycles of an engagement (one per slot).
     let slots = c.load_share.iter().map(|l| l.len()).max().unwrap_or(0);
     let step = (c.len() * slots.max(1))
@@ -1123,8 +1165,9 @@ pub fn engagement(v: &VariantResult) -> (Vec<f64>, Vec<f64>, Vec<u8>) {
             if th > exit + 1e-9 * cycle_deg {
                 break;
             }
+            let k = ages[i].iter().position(|&age| age == j);
             xs.push(th);
-            ys.push(c.load_share[i].get(j).copied().unwrap_or(0.0));
+            ys.push(k.map_or(0.0, |k| c.load_share[i][k]));
             loaded.push(c.loaded[i]);
         }
     }
@@ -1162,7 +1205,7 @@ where
     let vs = set.variants;
     let exit = vs
         .iter()
-        .map(|v| v.contact_ratio * v.cycle_angle.to_degrees())
+        .map(|v| v.total_contact_ratio * v.cycle_angle.to_degrees())
         .fold(0.0, f64::max);
     // Before entry and after exit when there is contact outside the path.
     let (first, last) = vs
@@ -1455,6 +1498,40 @@ mod tests {
         let l = wrap_settings("aaa, bbb, ccc", |t| t.len() <= 8);
         assert_eq!(l, vec!["aaa, bbb,", "ccc"]);
         assert_eq!(wrap_settings("a, b", |_| true), vec!["a, b"]);
+    }
+
+    #[test]
+    fn a_helical_engagement_runs_from_zero_to_zero_over_the_total_contact_ratio() {
+        // The issue-23 pair (23/47, m_n 2.5 mm, β = 25°, b = 20 mm): ε_γ = 2.531803, so one tooth
+        // pair is engaged over 2.53 mesh cycles; its load share rises from 0 at entry (a point
+        // contact at the first face end) and falls back to 0 at exit, and in between carries
+        // at most the whole force.
+        let text = "[pair]\nmodule_mm = 2.5\nface_width_mm = 20.0\nhelix_angle_deg = 25.0\n[pinion]\nteeth = 23\nbore_radius_mm = 12.0\n[gear]\nteeth = 47\nbore_radius_mm = 25.0\n[load]\ntorque_nm = 150.0\n[sweep]\npositions_per_cycle = 48\n";
+        let loaded = crate::config::load_text(text).unwrap();
+        let v = crate::runner::solve(&loaded.variants[0], &mut (), |_| Ok(())).unwrap();
+        assert!((v.total_contact_ratio - 2.531803).abs() < 1e-6);
+        let (x, share, _) = engagement(&v);
+        let cycle = v.cycle_angle.to_degrees();
+        assert_eq!(x[0], 0.0);
+        let last = *x.last().unwrap();
+        assert!(
+            last > 2.5 * cycle && last <= 2.531803 * cycle + 1e-9,
+            "{last} of {cycle}"
+        );
+        assert!(
+            share[0] < 0.02 && *share.last().unwrap() < 0.05,
+            "{share:?}"
+        );
+        let peak = share.iter().cloned().fold(0.0, f64::max);
+        assert!(peak > 0.3 && peak <= 1.0 + 1e-12, "{peak}");
+        // Followed by its tooth, the pair's share is continuous across the cycle boundaries (a
+        // helical pair's shares change smoothly: no step above 0.05 at 48 positions per cycle;
+        // following the zone index instead jumps by 0.3–0.6 there).
+        let jump = share
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max);
+        assert!(jump < 0.05, "{jump}");
     }
 
     #[test]

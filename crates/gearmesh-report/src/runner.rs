@@ -28,6 +28,8 @@ pub struct Samples {
     /// Load share of pair k on the path of contact (index in the zone, 0 = the pair that entered
     /// last; absent when out).
     pub load_share: Vec<ContactVec<f64>>,
+    /// Pinion tooth (1 … z_p) of each entry of `load_share`.
+    pub pinion_tooth: Vec<ContactVec<u32>>,
     /// Load share of the approaching pair's tip-corner contact before A (0 when none or open;
     /// `model.extended_contact`, docs/model.md §23.2).
     pub before_entry_share: Vec<f64>,
@@ -70,10 +72,20 @@ impl Samples {
             // Contacts outside the path exist only for unsliced pairs (validation): the contacts
             // on the path are the tooth pairs.
             self.load_share.push(share_in_path(r.pairs()).collect());
+            self.pinion_tooth.push(
+                r.pairs()
+                    .iter()
+                    .filter(|pr| pr.zone == ContactZone::OnPath)
+                    .map(|pr| pr.pinion_tooth)
+                    .collect(),
+            );
         } else {
             // Per tooth pair (a sliced pair's slices summed; unsliced: the contacts unchanged).
+            let pairs = r.tooth_pairs();
             self.load_share
-                .push(r.tooth_pairs().iter().map(|pr| pr.load_share).collect());
+                .push(pairs.iter().map(|pr| pr.load_share).collect());
+            self.pinion_tooth
+                .push(pairs.iter().map(|pr| pr.pinion_tooth).collect());
         }
         self.before_entry_share
             .push(share_in(ContactZone::BeforeEntry));
@@ -200,8 +212,9 @@ pub struct VariantResult {
     pub teeth: (u32, u32),
     /// One mesh cycle of pinion rotation (rad).
     pub cycle_angle: f64,
-    /// Contact ratio.
-    pub contact_ratio: f64,
+    /// Total contact ratio ε_γ = ε_α + ε_β: one tooth pair's engagement in mesh cycles (ε_α for a
+    /// spur pair; a helical pair's contact line needs ε_β cycles more to cross the face).
+    pub total_contact_ratio: f64,
     /// The whole sweep when it spans several mesh cycles (None for one cycle, or beyond the
     /// sample limit).
     pub span: Option<SpanSeries>,
@@ -423,7 +436,7 @@ pub fn solve(
         cycles: sweep.cycles,
         teeth: (a.pair().pinion.teeth, a.pair().gear.teeth),
         cycle_angle: a.pair().mesh_cycle_angle(),
-        contact_ratio: a.pair().contact_ratio,
+        total_contact_ratio: a.pair().total_contact_ratio(),
         span: keep.span,
         torque_nm: a.torque(),
         mesh_force_n: a.force(),
