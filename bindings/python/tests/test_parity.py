@@ -170,7 +170,7 @@ def test_run_many_keeps_every_result_and_names_the_failures():
     assert len(got.results) == 3
     assert "design 2: ValueError: " in got.summary()
     # The option to raise: the first failure by index, named.
-    with pytest.raises(ValueError, match=r"design 0 of 5: .*load\.torque_nm"):
+    with pytest.raises(ValueError, match=r"(?s)design 0 of 5: .*load\.torque_nm"):
         gearmesh.run_many(designs, on_error="raise")
     with pytest.raises(ValueError, match="on_error"):
         gearmesh.run_many(designs, on_error="ignore")
