@@ -13,8 +13,8 @@ use crate::check::CheckArgs;
 #[command(
     name = "gearmesh",
     version,
-    about = "Spur-gear mesh stiffness, static transmission error and load sharing (Chen et al. 2020 model)",
-    long_about = "Spur-gear mesh stiffness, static transmission error and load sharing by the analytical model of \
+    about = "Gear mesh stiffness, static transmission error and load sharing of spur, helical and internal pairs (Chen et al. 2020 model)",
+    long_about = "Gear mesh stiffness, static transmission error and load sharing of spur, helical and internal pairs by the analytical model of \
 Chen, Zhou, Zhai & Wang (Mech. Mach. Theory 149, 2020, 103838).\n\n\
 Start with `gearmesh run` (the built-in default case), `gearmesh example > pair.toml` (a complete commented \
 input file) and `gearmesh check pair.toml`.\n\n\

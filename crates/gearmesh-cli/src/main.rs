@@ -1,4 +1,4 @@
-//! `gearmesh`: spur-gear mesh excitations from a TOML file (or the built-in Table 1 case).
+//! `gearmesh`: spur, helical and internal gear mesh excitations from a TOML file (or the built-in Table 1 case).
 //!
 //! Exit codes: 0 success, 2 invalid input or a refused output folder, 1 any other failure (never
 //! a panic trace), 130 interrupted (the unfinished results removed).

@@ -1498,9 +1498,50 @@ pub fn parse_toml(text: &str) -> Result<InputSpec, InputError> {
     crate::keys::check_unknown_keys(&table, text, &mut problems);
     crate::keys::check_types(&table, text, &mut problems);
     if !problems.is_empty() {
+        let further = problems_past_the_keys(table, &problems);
+        problems.extend(further);
         return Err(InputError { problems });
     }
     toml::from_str::<InputSpec>(text).map_err(|e| toml_error(text, &e))
+}
+
+/// Every problem at once: with the unknown and mistyped keys of `found` taken out of `table`,
+/// what the rest of the input still lacks (a missing required key) or gets wrong (a value out
+/// of its range, a rule of the pair), so that a misspelt key does not hide them. A problem
+/// already named by key in `found` is not repeated.
+fn problems_past_the_keys(mut table: toml::Table, found: &[InputProblem]) -> Vec<InputProblem> {
+    for p in found {
+        remove_path(&mut table, &p.key);
+    }
+    let named = |key: &str| found.iter().any(|p| p.key == key);
+    match InputSpec::deserialize(toml::Value::Table(table)) {
+        Ok(spec) => match spec.check() {
+            Ok(_) => Vec::new(),
+            Err(e) => e.problems.into_iter().filter(|p| !named(&p.key)).collect(),
+        },
+        // Only what the key checks cannot see: a required key that is missing.
+        Err(e) if e.message().contains("missing field") => vec![InputProblem {
+            key: "toml".into(),
+            value: String::new(),
+            message: e.message().trim().to_string(),
+            location: None,
+        }],
+        Err(_) => Vec::new(),
+    }
+}
+
+/// Removes the dotted `path` (plain table keys only) from `table`; nothing when it is not there.
+fn remove_path(table: &mut toml::Table, path: &str) {
+    let mut parts: Vec<&str> = path.split('.').collect();
+    let Some(last) = parts.pop() else { return };
+    let mut t = table;
+    for part in parts {
+        match t.get_mut(part) {
+            Some(toml::Value::Table(inner)) => t = inner,
+            _ => return,
+        }
+    }
+    t.remove(last);
 }
 
 fn toml_error(text: &str, e: &toml::de::Error) -> InputError {

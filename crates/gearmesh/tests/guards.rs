@@ -203,8 +203,7 @@ fn deviations_are_bounded_relative_to_the_module() {
     let e = refused(&harmonic("600.0"));
     let p = problem(&e, "profile_error.harmonics[0].amplitude_um");
     assert!(
-        p.message
-            .contains("at most 0.5·m = 500.0 µm for module 1 mm"),
+        p.message.contains("at most 0.5·m = 500.0 µm for m = 1 mm"),
         "{}",
         p.message
     );
@@ -239,4 +238,15 @@ fn deviations_are_bounded_relative_to_the_module() {
     let e = refused(&t);
     let p = problem(&e, "tolerance.vary[0].low");
     assert!(p.message.contains("[0, 500]"), "{}", p.message);
+}
+
+#[test]
+fn a_helical_guard_names_the_transverse_module() {
+    // m_n = 2 mm, β = 30°: the guards scale with m_t = 2/cos 30° = 2.3094 mm and say so.
+    let text = "[pair]\nmodule_mm = 2.0\nface_width_mm = 20.0\nhelix_angle_deg = 30.0\n[pinion]\nteeth = 30\nbore_radius_mm = 10.0\n[pinion.tip_relief]\namplitude_um = 5000.0\nlength_mm = 1.0\n[gear]\nteeth = 60\nbore_radius_mm = 20.0\n";
+    let e = gearmesh::Analysis::from_toml(text).unwrap_err().to_string();
+    assert!(
+        e.contains("m_t = 2.3094 mm, the transverse module m_n/cos β"),
+        "{e}"
+    );
 }

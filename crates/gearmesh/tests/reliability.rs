@@ -303,3 +303,22 @@ fn extreme_numbers_are_quoted_short_and_finite() {
         "{e}"
     );
 }
+
+#[test]
+fn a_misspelt_key_does_not_hide_the_other_problems() {
+    // Issue 28: "every problem at once" did not hold: the unknown key was the only problem
+    // named, hiding the missing module and the negative torque.
+    let text = "[pair]\nmodul_mm = 1.0\nface_width_mm = 20.0\n[pinion]\nteeth = 40\nbore_radius_mm = 6.0\n[gear]\nteeth = 40\nbore_radius_mm = 6.0\n[load]\ntorque_nm = -5.0\n";
+    let e = gearmesh::Analysis::from_toml(text).unwrap_err();
+    let keys: Vec<&str> = e.problems.iter().map(|p| p.key.as_str()).collect();
+    assert_eq!(
+        keys,
+        ["pair.modul_mm", "pair.module_mm", "load.torque_nm"],
+        "{e}"
+    );
+    // A mistyped value is named once (by the type check), not again by the range check.
+    let text = "[pair]\nmodule_mm = \"one\"\nface_width_mm = 20.0\n[pinion]\nteeth = 40\nbore_radius_mm = 6.0\n[gear]\nteeth = 40\nbore_radius_mm = 6.0\n[load]\ntorque_nm = -5.0\n";
+    let e = gearmesh::Analysis::from_toml(text).unwrap_err();
+    let keys: Vec<&str> = e.problems.iter().map(|p| p.key.as_str()).collect();
+    assert_eq!(keys, ["pair.module_mm", "load.torque_nm"], "{e}");
+}

@@ -108,15 +108,26 @@ pub fn check_modulus(out: &mut Vec<InputProblem>, name: &str, youngs_modulus: f6
     }
 }
 
+/// How a message names the module the guards scale with: m for a spur pair, the transverse
+/// module m_t = m_n/cos β of a helical pair (the engine's `pair.module`), said as such.
+fn module_words(pair: &GearPair) -> String {
+    let m_mm = pair.module * 1e3;
+    if pair.helix.is_spur() {
+        format!("m = {m_mm} mm")
+    } else {
+        format!("m_t = {m_mm:.4} mm, the transverse module m_n/cos β")
+    }
+}
+
 /// The deviation rule: every deviation of `d` at most [`MAX_DEVIATION_MODULE`]·m of `pair`.
 pub fn check_deviations(out: &mut Vec<InputProblem>, pair: &GearPair, d: &Deviations) {
     let m = pair.module;
     let max = MAX_DEVIATION_MODULE * m;
     let msg = |what: &str| {
         format!(
-            "{what} must be at most {MAX_DEVIATION_MODULE}·m = {:.1} µm for module {} mm (half the addendum; a larger deviation no longer describes an involute tooth)",
+            "{what} must be at most {MAX_DEVIATION_MODULE}·m = {:.1} µm for {} (half the addendum; a larger deviation no longer describes an involute tooth)",
             max * 1e6,
-            m * 1e3
+            module_words(pair)
         )
     };
     for (name, r) in [("pinion", &d.pinion_relief), ("gear", &d.gear_relief)] {
@@ -387,10 +398,11 @@ pub fn check_prepared(out: &mut Vec<InputProblem>, torque: f64, prepared: &Prepa
             "load.torque_nm".into(),
             torque,
             format!(
-                "deflects one tooth pair by F/K₁ = {:.1} µm = {:.3}·m, more than {MAX_DEFLECTION_MODULE}·m = {:.1} µm (≈ 35× the deflection at the bending endurance limit of steel teeth): the static elastic model does not hold; was the torque typed in N·mm? ({} N·mm = {} N·m)",
+                "deflects one tooth pair by F/K₁ = {:.1} µm = {:.3}·m, more than {MAX_DEFLECTION_MODULE}·m = {:.1} µm ({}; ≈ 35× the deflection at the bending endurance limit of steel teeth): the static elastic model does not hold; was the torque typed in N·mm? ({} N·mm = {} N·m)",
                 deflection * 1e6,
                 deflection / m,
                 MAX_DEFLECTION_MODULE * m * 1e6,
+                module_words(pair),
                 torque,
                 torque * 1e-3
             ),
@@ -410,10 +422,11 @@ pub fn deflection_warning(torque: f64, prepared: &PreparedPair) -> Option<Warnin
     (d.is_finite() && d > WARN_DEFLECTION_MODULE * m).then(|| Warning {
         code: "large_deflection",
         message: format!(
-            "one tooth pair deflects by F/K₁ = {:.2} µm = {:.3}·m under T0 = {} N·m, above {WARN_DEFLECTION_MODULE}·m (≈ 3.5× the deflection at the bending endurance limit of steel teeth): check the torque and its unit (N·m)",
+            "one tooth pair deflects by F/K₁ = {:.2} µm = {:.3}·m under T0 = {} N·m, above {WARN_DEFLECTION_MODULE}·m ({}; ≈ 3.5× the deflection at the bending endurance limit of steel teeth): check the torque and its unit (N·m)",
             d * 1e6,
             d / m,
-            torque
+            torque,
+            module_words(pair)
         ),
     })
 }
