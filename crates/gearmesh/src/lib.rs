@@ -56,6 +56,7 @@ pub mod solver;
 pub mod spec;
 pub mod stiffness;
 pub mod tolerance;
+pub mod unit;
 pub mod validation;
 pub mod work;
 

@@ -1481,6 +1481,19 @@ pub const MAX_INPUT_BYTES: usize = 8 << 20;
 /// unknown keys are reported with the nearest known key. Text longer than [`MAX_INPUT_BYTES`]
 /// is refused before it is parsed.
 pub fn parse_toml(text: &str) -> Result<InputSpec, InputError> {
+    let table = parse_table(text)?;
+    let mut problems = Vec::new();
+    crate::keys::check_unknown_keys(&table, text, &mut problems);
+    crate::keys::check_types(&table, text, &mut problems);
+    if !problems.is_empty() {
+        return Err(InputError { problems });
+    }
+    toml::from_str::<InputSpec>(text).map_err(|e| toml_error(text, &e))
+}
+
+/// Parses TOML text into its table (syntax errors with line and column), refusing text longer
+/// than [`MAX_INPUT_BYTES`] before it is parsed.
+pub fn parse_table(text: &str) -> Result<toml::Table, InputError> {
     if text.len() > MAX_INPUT_BYTES {
         return Err(InputError {
             problems: vec![InputProblem {
@@ -1493,14 +1506,7 @@ pub fn parse_toml(text: &str) -> Result<InputSpec, InputError> {
             }],
         });
     }
-    let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
-    let mut problems = Vec::new();
-    crate::keys::check_unknown_keys(&table, text, &mut problems);
-    crate::keys::check_types(&table, text, &mut problems);
-    if !problems.is_empty() {
-        return Err(InputError { problems });
-    }
-    toml::from_str::<InputSpec>(text).map_err(|e| toml_error(text, &e))
+    toml::from_str(text).map_err(|e| toml_error(text, &e))
 }
 
 fn toml_error(text: &str, e: &toml::de::Error) -> InputError {
