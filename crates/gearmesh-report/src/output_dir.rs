@@ -29,7 +29,11 @@
 //!   refused with that name ([`OutputError::Busy`]).
 //! * SIGINT, SIGTERM and SIGHUP remove the staging folder and the lock ([`install_signal_cleanup`]).
 //! * Staging folders are removed file by file (regular files only) and then with `rmdir`, never
-//!   recursively.
+//!   recursively; a sub-folder is entered only when it holds the mark [`SUBFOLDER_MARK`] that
+//!   [`Staging::sub_folder`] put there.
+//! * A result may hold sub-folders (a gear unit's stages, `stage1/`, …): the manifest lists their
+//!   files as `stage1/mesh.csv`, and a sub-folder counts as gearmesh's only when every entry in
+//!   it is a listed file, exactly as the folder itself.
 //! * A staging folder or lock left by a run that was killed (SIGKILL, power loss) is removed by
 //!   the next run only when its owner record shows the same host, boot and PID namespace and its
 //!   process is gone (pid absent, or reused by a process with another start time); folders of
@@ -46,6 +50,9 @@ use serde::{Deserialize, Serialize};
 pub const MANIFEST: &str = ".gearmesh-manifest.json";
 /// The owner record inside a staging folder (removed before the folder is moved into place).
 pub const OWNER: &str = ".gearmesh-owner.json";
+/// The mark inside a sub-folder of a staging folder, made by [`Staging::sub_folder`] and listed
+/// in the manifest like the results: only marked sub-folders are emptied on a failure.
+pub const SUBFOLDER_MARK: &str = ".gearmesh-subfolder";
 
 /// Why an output folder cannot be used.
 #[derive(Debug)]
@@ -77,7 +84,7 @@ fn io(e: std::io::Error, what: impl std::fmt::Display) -> OutputError {
 /// One file of a manifest.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ManifestEntry {
-    /// File name inside the folder (no path separators).
+    /// File name inside the folder: a plain name, or `sub/name` for a file of a sub-folder.
     pub name: String,
     /// Size in bytes when written.
     pub bytes: u64,
@@ -465,13 +472,7 @@ fn classify_for(target: &Path, flag: &str) -> Result<Existing, OutputError> {
             )));
         }
     }
-    let mut entries: Vec<(String, std::fs::Metadata)> = Vec::new();
-    for e in std::fs::read_dir(target).map_err(|e| io(e, format!("cannot read {t}")))? {
-        let e = e.map_err(|e| io(e, format!("cannot read {t}")))?;
-        let m = std::fs::symlink_metadata(e.path())
-            .map_err(|err| io(err, format!("cannot examine {}", e.path().display())))?;
-        entries.push((e.file_name().to_string_lossy().into_owned(), m));
-    }
+    let mut entries = list_entries(target, "")?;
     if entries.is_empty() {
         return Ok(Existing::Empty);
     }
@@ -502,6 +503,7 @@ fn classify_for(target: &Path, flag: &str) -> Result<Existing, OutputError> {
             }
         )));
     };
+    entries = expand_listed_folders(target, entries, &manifest)?;
     let mut problems = Vec::new();
     for (name, m) in &entries {
         if name == MANIFEST {
@@ -545,16 +547,67 @@ fn classify_for(target: &Path, flag: &str) -> Result<Existing, OutputError> {
     }
 }
 
-/// Removes the files a manifest lists, the manifest, then the folder itself (non-recursively):
-/// anything else inside stays, and so does the folder. Returns a warning if the folder stays.
+/// The entries of `dir` (named `prefix` + name), without following links.
+fn list_entries(dir: &Path, prefix: &str) -> Result<Vec<(String, std::fs::Metadata)>, OutputError> {
+    let t = dir.display();
+    let mut entries = Vec::new();
+    for e in std::fs::read_dir(dir).map_err(|e| io(e, format!("cannot read {t}")))? {
+        let e = e.map_err(|e| io(e, format!("cannot read {t}")))?;
+        let m = std::fs::symlink_metadata(e.path())
+            .map_err(|err| io(err, format!("cannot examine {}", e.path().display())))?;
+        entries.push((format!("{prefix}{}", e.file_name().to_string_lossy()), m));
+    }
+    Ok(entries)
+}
+
+/// Replaces every real sub-folder whose files the manifest lists (`sub/…`) by its entries, so
+/// that they are checked like the folder's own; other sub-folders stay as entries (refused).
+fn expand_listed_folders(
+    target: &Path,
+    entries: Vec<(String, std::fs::Metadata)>,
+    manifest: &Manifest,
+) -> Result<Vec<(String, std::fs::Metadata)>, OutputError> {
+    let mut out = Vec::new();
+    let mut todo = entries;
+    while let Some((name, m)) = todo.pop() {
+        let prefix = format!("{name}/");
+        if m.is_dir() && manifest.files.iter().any(|f| f.name.starts_with(&prefix)) {
+            todo.extend(list_entries(&target.join(&name), &prefix)?);
+        } else {
+            out.push((name, m));
+        }
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    Ok(out)
+}
+
+/// True for a manifest name: plain names joined by `/`.
+fn is_listed_name(name: &str) -> bool {
+    name.split('/').all(is_plain_name)
+}
+
+/// Removes the files a manifest lists, the manifest, the sub-folders they were in (with `rmdir`,
+/// deepest first), then the folder itself (non-recursively): anything else inside stays, and so
+/// does the folder. Returns a warning if the folder stays.
 fn remove_listed(dir: &Path, manifest: &Manifest) -> Option<String> {
+    let mut folders: Vec<&str> = Vec::new();
     for f in &manifest.files {
-        if is_plain_name(&f.name) {
+        if is_listed_name(&f.name) {
             let p = dir.join(&f.name);
             if std::fs::symlink_metadata(&p).is_ok_and(|m| m.is_file()) {
                 std::fs::remove_file(&p).ok();
             }
+            let mut name = f.name.as_str();
+            while let Some((parent, _)) = name.rsplit_once('/') {
+                folders.push(parent);
+                name = parent;
+            }
         }
+    }
+    folders.sort_by_key(|f| std::cmp::Reverse(f.matches('/').count()));
+    folders.dedup();
+    for f in folders {
+        std::fs::remove_dir(dir.join(f)).ok();
     }
     std::fs::remove_file(dir.join(MANIFEST)).ok();
     match std::fs::remove_dir(dir) {
@@ -584,14 +637,23 @@ fn move_in(from: &Path, to: &Path) -> std::io::Result<()> {
     std::fs::rename(from, to)
 }
 
-/// Removes a staging folder gearmesh created: its regular files (results are flat), then the
-/// folder itself with `rmdir`. Anything else found inside (a sub-folder, a link someone put
-/// there) is not removed, and so the folder stays.
+/// Removes a staging folder gearmesh created: its regular files, the sub-folders that hold the
+/// mark of [`Staging::sub_folder`] (in the same way), then the folder itself with `rmdir`.
+/// Anything else found inside (an unmarked sub-folder, a link someone put there) is not
+/// removed, and so the folder stays.
 fn remove_staging(dir: &Path) {
     if let Ok(entries) = std::fs::read_dir(dir) {
         for e in entries.flatten() {
-            if std::fs::symlink_metadata(e.path()).is_ok_and(|m| m.is_file()) {
+            let Ok(m) = std::fs::symlink_metadata(e.path()) else {
+                continue;
+            };
+            if m.is_file() {
                 std::fs::remove_file(e.path()).ok();
+            } else if m.is_dir()
+                && std::fs::symlink_metadata(e.path().join(SUBFOLDER_MARK))
+                    .is_ok_and(|m| m.is_file())
+            {
+                remove_staging(&e.path());
             }
         }
     }
@@ -616,6 +678,96 @@ fn active() -> std::sync::MutexGuard<'static, Vec<Active>> {
     ACTIVE
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// A folder of a staging folder (the staging folder itself, [`Staging::root`], or a marked
+/// sub-folder, [`Staging::sub_folder`]): where a result's files are created.
+#[derive(Debug, Clone)]
+pub struct Folder {
+    dir: PathBuf,
+}
+
+impl Folder {
+    /// Creates a new file in the folder (never opening an existing file or a link).
+    pub fn create(&self, name: &str) -> anyhow::Result<BufWriter<File>> {
+        anyhow::ensure!(is_plain_name(name), "invalid output file name {name:?}");
+        let path = self.dir.join(name);
+        let f = OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+            .map_err(|e| {
+                anyhow::Error::new(e).context(format!("cannot create {}", path.display()))
+            })?;
+        Ok(BufWriter::new(f))
+    }
+
+    /// Path of a file in the folder (for writers that take a path, such as the figures).
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.dir.join(name)
+    }
+}
+
+trait PathContext<T> {
+    fn with_context_path(self, p: &Path) -> anyhow::Result<T>;
+}
+
+impl<T> PathContext<T> for std::io::Result<T> {
+    fn with_context_path(self, p: &Path) -> anyhow::Result<T> {
+        self.map_err(|e| anyhow::Error::new(e).context(format!("cannot create {}", p.display())))
+    }
+}
+
+/// The regular files under `dir` (named `prefix` + name), entering real sub-folders, without
+/// the sub-folder marks.
+fn files_under(dir: &Path, prefix: &str, out: &mut Vec<String>) -> std::io::Result<()> {
+    for e in std::fs::read_dir(dir)? {
+        let e = e?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if std::fs::symlink_metadata(e.path())?.is_dir() {
+            files_under(&e.path(), &format!("{prefix}{name}/"), out)?;
+        } else if name != SUBFOLDER_MARK {
+            out.push(format!("{prefix}{name}"));
+        }
+    }
+    Ok(())
+}
+
+/// The manifest entries of the finished staging folder `root` (from its folder `dir`, named
+/// `prefix`): every regular file (the marks too, so that the result's sub-folders are emptied
+/// file by file like the folder); a marked sub-folder is entered; anything else discards the
+/// result.
+fn manifest_entries(
+    root: &Path,
+    dir: &Path,
+    prefix: &str,
+    files: &mut Vec<ManifestEntry>,
+) -> Result<(), OutputError> {
+    let entries =
+        std::fs::read_dir(dir).map_err(|e| io(e, format!("cannot list {}", dir.display())))?;
+    for e in entries {
+        let e = e.map_err(|e| io(e, format!("cannot list {}", dir.display())))?;
+        let m = std::fs::symlink_metadata(e.path())
+            .map_err(|err| io(err, format!("cannot examine {}", e.path().display())))?;
+        let name = format!("{prefix}{}", e.file_name().to_string_lossy());
+        let marked = m.is_dir()
+            && std::fs::symlink_metadata(e.path().join(SUBFOLDER_MARK)).is_ok_and(|m| m.is_file());
+        if marked {
+            manifest_entries(root, &e.path(), &format!("{name}/"), files)?;
+            continue;
+        }
+        if !m.is_file() {
+            return Err(OutputError::Io(anyhow::anyhow!(
+                "the staging folder {} holds {name}, which gearmesh did not write as a file: the result was discarded",
+                root.display()
+            )));
+        }
+        files.push(ManifestEntry {
+            name,
+            bytes: m.len(),
+        });
+    }
+    Ok(())
 }
 
 /// Installs the SIGINT/SIGTERM/SIGHUP handler (the `ctrlc` crate, feature `termination`): it
@@ -740,21 +892,30 @@ impl Staging {
 
     /// Creates a new file in the staging folder (never opening an existing file or a link).
     pub fn create(&self, name: &str) -> anyhow::Result<BufWriter<File>> {
-        anyhow::ensure!(is_plain_name(name), "invalid output file name {name:?}");
-        let path = self.dir.join(name);
-        let f = OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&path)
-            .map_err(|e| {
-                anyhow::Error::new(e).context(format!("cannot create {}", path.display()))
-            })?;
-        Ok(BufWriter::new(f))
+        self.root().create(name)
     }
 
     /// Path of a file in the staging folder (for writers that take a path, such as the figures).
     pub fn path(&self, name: &str) -> PathBuf {
         self.dir.join(name)
+    }
+
+    /// The staging folder itself, as a [`Folder`] to write into.
+    pub fn root(&self) -> Folder {
+        Folder {
+            dir: self.dir.clone(),
+        }
+    }
+
+    /// Creates the sub-folder `name` (a plain name) of the staging folder, marked as gearmesh's
+    /// ([`SUBFOLDER_MARK`]), and returns it to write into.
+    pub fn sub_folder(&self, name: &str) -> anyhow::Result<Folder> {
+        anyhow::ensure!(is_plain_name(name), "invalid output folder name {name:?}");
+        let dir = self.dir.join(name);
+        std::fs::create_dir(&dir).with_context_path(&dir)?;
+        let folder = Folder { dir };
+        folder.create(SUBFOLDER_MARK)?.flush()?;
+        Ok(folder)
     }
 
     /// What was done with the leftovers of an interrupted replacement of this target (also
@@ -768,12 +929,12 @@ impl Staging {
         &self.dir
     }
 
-    /// The files written so far, sorted (without the owner record).
+    /// The files written so far, sorted (without the owner record and the marks; a file of a
+    /// sub-folder as `sub/name`).
     pub fn files(&self) -> std::io::Result<Vec<String>> {
-        let mut v: Vec<String> = std::fs::read_dir(&self.dir)?
-            .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
-            .filter(|n| n != OWNER)
-            .collect();
+        let mut v = Vec::new();
+        files_under(&self.dir, "", &mut v)?;
+        v.retain(|n| n != OWNER);
         v.sort();
         Ok(v)
     }
@@ -788,24 +949,7 @@ impl Staging {
         let mut guard = active();
         std::fs::remove_file(self.dir.join(OWNER)).ok();
         let mut files = Vec::new();
-        let entries = std::fs::read_dir(&self.dir)
-            .map_err(|e| io(e, format!("cannot list {}", self.dir.display())))?;
-        for e in entries {
-            let e = e.map_err(|e| io(e, format!("cannot list {}", self.dir.display())))?;
-            let m = std::fs::symlink_metadata(e.path())
-                .map_err(|err| io(err, format!("cannot examine {}", e.path().display())))?;
-            let name = e.file_name().to_string_lossy().into_owned();
-            if !m.is_file() {
-                return Err(OutputError::Io(anyhow::anyhow!(
-                    "the staging folder {} holds {name}, which gearmesh did not write as a file: the result was discarded",
-                    self.dir.display()
-                )));
-            }
-            files.push(ManifestEntry {
-                name,
-                bytes: m.len(),
-            });
-        }
+        manifest_entries(&self.dir, &self.dir, "", &mut files)?;
         files.sort_by(|a, b| a.name.cmp(&b.name));
         let manifest = Manifest {
             written_by: written_by.into(),
@@ -1089,6 +1233,73 @@ mod tests {
         // 2000-02-29 12:34:56 UTC = 951827696 (a leap day).
         assert_eq!(utc_iso8601(951_827_696), "2000-02-29T12:34:56Z");
         assert_eq!(utc_iso8601(1_798_761_599), "2026-12-31T23:59:59Z");
+    }
+
+    /// A unit result: two marked sub-folders and a file beside them.
+    fn unit_result(target: &Path, text: &str) {
+        let s = Staging::new(target, "test").unwrap();
+        for sub in ["stage1", "stage2"] {
+            let f = s.sub_folder(sub).unwrap();
+            writeln!(f.create("mesh.csv").unwrap(), "{text}").unwrap();
+        }
+        writeln!(s.create("unit_summary.json").unwrap(), "{{}}").unwrap();
+        assert_eq!(
+            s.files().unwrap(),
+            ["stage1/mesh.csv", "stage2/mesh.csv", "unit_summary.json"]
+        );
+        assert!(s.commit("test").unwrap().is_empty());
+    }
+
+    #[test]
+    fn sub_folders_are_listed_replaced_and_guarded_like_the_folder() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("unit");
+        unit_result(&out, "one");
+        assert_eq!(
+            listing(&out),
+            [MANIFEST, "stage1", "stage2", "unit_summary.json"]
+        );
+        unit_result(&out, "two");
+        assert_eq!(
+            std::fs::read_to_string(out.join("stage2/mesh.csv")).unwrap(),
+            "two\n"
+        );
+        assert_eq!(
+            listing(tmp.path()),
+            ["unit"],
+            "no aside, staging or lock left"
+        );
+        // A file of the user's in a sub-folder makes the result the user's: refused, untouched.
+        std::fs::write(out.join("stage1/notes.txt"), "mine").unwrap();
+        let Err(OutputError::Refused(m)) = Staging::new(&out, "test") else {
+            panic!("not refused")
+        };
+        assert!(m.contains("stage1/notes.txt is not listed"), "{m}");
+        std::fs::remove_file(out.join("stage1/notes.txt")).unwrap();
+        // A sub-folder the manifest does not know is refused too.
+        std::fs::create_dir(out.join("stage3")).unwrap();
+        assert!(matches!(
+            Staging::new(&out, "test"),
+            Err(OutputError::Refused(_))
+        ));
+        std::fs::remove_dir(out.join("stage3")).unwrap();
+        // A failed unit run removes its marked sub-folders; an unmarked one is kept.
+        let s = Staging::new(&out, "test").unwrap();
+        let dir = s.dir().to_path_buf();
+        writeln!(
+            s.sub_folder("stage1").unwrap().create("mesh.csv").unwrap(),
+            "x"
+        )
+        .unwrap();
+        std::fs::create_dir(dir.join("user")).unwrap();
+        std::fs::write(dir.join("user/keep.txt"), "mine").unwrap();
+        drop(s);
+        assert_eq!(listing(&dir), ["user"]);
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(out.join("stage1/mesh.csv")).unwrap(),
+            "two\n"
+        );
     }
 
     #[test]
