@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use gearmesh::Analysis;
-use gearmesh_rexs::toml_out::{notes_text, stage_file_name, stage_toml};
+use gearmesh_rexs::toml_out::{notes_text, stage_file_name, stage_toml, unit_toml, UNIT_FILE};
 
 use crate::Failure;
 use gearmesh_report::output_dir::Staging;
@@ -29,9 +29,38 @@ pub struct ImportArgs {
     /// the rules of `gearmesh run --out` apply (a folder holding anything else is refused).
     #[arg(long, short, default_value = "gearmesh-import")]
     pub out: PathBuf,
+    /// Also write `unit.toml`: the gear unit as one input (`gearmesh run DIR/unit.toml`), its
+    /// `[[stage]]`s referencing the stage files, the input torque and speed from the file's
+    /// loads where given (docs/rexs.md).
+    #[arg(long)]
+    pub unit: bool,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// `unit.toml` for `--unit`, validated by the engine against the stage files about to be
+/// written (nothing is written when it is refused).
+fn unit_file(
+    unit: &gearmesh_rexs::Unit,
+    source: &str,
+    files: &[(String, String, Analysis)],
+) -> Result<(String, String), Failure> {
+    let text = unit_toml(unit, source).map_err(|m| Failure::input("--unit", "", m))?;
+    let mut read = |name: &str| {
+        files
+            .iter()
+            .find(|f| f.0 == name)
+            .map(|f| f.1.clone())
+            .ok_or_else(|| format!("{name} is not a stage file of this import"))
+    };
+    gearmesh::unit::Unit::parse(&text, &mut read).map_err(|mut e| {
+        for p in &mut e.problems {
+            p.key = format!("{UNIT_FILE}: {}", p.key);
+        }
+        Failure::Input(e)
+    })?;
+    Ok((UNIT_FILE.to_string(), text))
 }
 
 /// Runs `gearmesh import`.
@@ -59,8 +88,16 @@ pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
     if !problems.is_empty() {
         return Err(Failure::Input(gearmesh::InputError { problems }));
     }
+    let unit_input = match args.unit {
+        true => Some(unit_file(&unit, &source, &files)?),
+        false => None,
+    };
     let staging = Staging::new(&args.out, COMMAND)?;
-    for (name, text, _) in &files {
+    let written = files
+        .iter()
+        .map(|(n, t, _)| (n, t))
+        .chain(unit_input.iter().map(|(n, t)| (n, t)));
+    for (name, text) in written {
         let mut w = staging.create(name)?;
         w.write_all(text.as_bytes())
             .and_then(|()| w.flush())
@@ -77,6 +114,16 @@ pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
     }
     if !args.quiet {
         crate::term::print(out, &summary(&unit, &files, &args.out))?;
+        if unit_input.is_some() {
+            crate::term::print(
+                out,
+                &format!(
+                    "  the unit as one input: {} (gearmesh run {})\n",
+                    UNIT_FILE,
+                    args.out.join(UNIT_FILE).display()
+                ),
+            )?;
+        }
         for s in &unit.stages {
             for n in &s.notes {
                 eprintln!("{n}");

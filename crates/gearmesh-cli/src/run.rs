@@ -1,5 +1,7 @@
-//! `gearmesh run`: loads the input, runs [`gearmesh_report::run::run`] with a progress bar, and
-//! prints the warnings and the summary (or `result.json` with `--format json`).
+//! `gearmesh run`: loads the input, runs [`gearmesh_report::run::run`] (a pair) or
+//! [`gearmesh_report::unit::run_unit`] (a gear unit) with a progress bar, and prints the
+//! warnings and the summary (or `result.json`, `unit_summary.json` for a unit, with
+//! `--format json`).
 
 use std::io::{IsTerminal, Write};
 use std::time::{Duration, Instant};
@@ -7,7 +9,8 @@ use std::time::{Duration, Instant};
 use anyhow::Context;
 use gearmesh_report::run::{self, RunOutcome};
 use gearmesh_report::runner::Progress;
-use gearmesh_report::{config, tolerance, Failure};
+use gearmesh_report::unit::{self, Input, LoadedUnit, UnitOutcome};
+use gearmesh_report::{tolerance, Failure};
 
 use crate::cli::{Format, RunArgs};
 use crate::term::print;
@@ -63,24 +66,74 @@ impl Progress for Bar {
     }
 }
 
-/// Streams `result.json` from the output folder to `out` (it can be GBs: never read whole).
-fn print_result_json(args: &RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
+/// Streams `name` (`result.json`) from the output folder to `out` (it can be GBs: never read
+/// whole).
+fn print_json(args: &RunArgs, name: &str, out: &mut dyn Write) -> Result<(), Failure> {
     let f =
-        std::fs::File::open(args.out.join("result.json")).context("reading result.json back")?;
+        std::fs::File::open(args.out.join(name)).with_context(|| format!("reading {name} back"))?;
     match std::io::copy(&mut std::io::BufReader::new(f), out) {
         Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(anyhow::Error::from(e)
-            .context("printing result.json")
+            .context(format!("printing {name}"))
             .into()),
         _ => Ok(()),
     }
 }
 
-/// `gearmesh run`: the report's run, then the notes, warnings and summary on the terminal
-/// (nothing but the notes, and result.json for `--format json`, with `--quiet`).
-pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
-    let loaded = config::load(args.config.as_deref())?;
+/// What `gearmesh run` produced: one pair's run or a unit's.
+#[derive(Debug)]
+pub enum Outcome {
+    /// A pair file's run.
+    Pair(RunOutcome),
+    /// A unit file's run.
+    Unit(UnitOutcome),
+}
+
+/// `gearmesh run`: a pair file (or the default) by [`run_pair`], a unit file by [`run_unit`].
+pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<Outcome, Failure> {
+    match unit::load_input(args.config.as_deref())? {
+        Input::Pair(loaded) => run_pair(&loaded, args, out).map(Outcome::Pair),
+        Input::Unit(u) => run_unit(&u, args, out).map(Outcome::Unit),
+    }
+}
+
+/// A gear unit: the report's unit run, then its notes, every stage's warnings (named by stage)
+/// and one line per stage (`unit_summary.json` with `--format json`).
+pub fn run_unit(
+    u: &LoadedUnit,
+    args: &RunArgs,
+    out: &mut dyn Write,
+) -> Result<UnitOutcome, Failure> {
     let opts = args.options();
-    let outcome = run::run(&loaded, &opts, &mut Bar::new(args.quiet))?;
+    let outcome = unit::run_unit(u, &opts, &mut Bar::new(args.quiet))?;
+    for n in &outcome.notes {
+        eprintln!("warning: {n}");
+    }
+    if !args.quiet {
+        for (k, o) in outcome.stages.iter().enumerate() {
+            for w in o.warnings() {
+                eprintln!("warning: stage {}: {w}", k + 1);
+            }
+        }
+    }
+    match args.format {
+        Format::Json => print_json(args, "unit_summary.json", out)?,
+        Format::Csv | Format::Parquet if !args.quiet => {
+            print(out, &unit::summary_text(u, &opts, &outcome.rows))?
+        }
+        Format::Csv | Format::Parquet => {}
+    }
+    Ok(outcome)
+}
+
+/// A pair: the report's run, then the notes, warnings and summary on the terminal (nothing but
+/// the notes, and result.json for `--format json`, with `--quiet`).
+pub fn run_pair(
+    loaded: &gearmesh_report::config::Loaded,
+    args: &RunArgs,
+    out: &mut dyn Write,
+) -> Result<RunOutcome, Failure> {
+    let opts = args.options();
+    let outcome = run::run(loaded, &opts, &mut Bar::new(args.quiet))?;
     for n in &outcome.notes {
         eprintln!("warning: {n}");
     }
@@ -88,7 +141,7 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
         // The requested output is printed with --quiet too (it silences only the progress bar,
         // the summary line and the warnings).
         if args.format == Format::Json {
-            print_result_json(args, out)?;
+            print_json(args, "result.json", out)?;
         }
         return Ok(outcome);
     }
@@ -101,8 +154,8 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<RunOutcome, Failure> {
         }
     }
     match args.format {
-        Format::Json => print_result_json(args, out)?,
-        Format::Csv | Format::Parquet => print(out, &run::summary_text(&loaded, &opts, &outcome))?,
+        Format::Json => print_json(args, "result.json", out)?,
+        Format::Csv | Format::Parquet => print(out, &run::summary_text(loaded, &opts, &outcome))?,
     }
     Ok(outcome)
 }

@@ -104,7 +104,13 @@ pub fn load(config: Option<&Path>) -> Result<Loaded, Failure> {
 /// is invalid input (exit 2), with the reason.
 pub fn read_input(path: &Path) -> Result<String, Failure> {
     let shown = path.display().to_string();
-    let bad = |why: String| Failure::input("input file", &shown, why);
+    read_text(path).map_err(|why| Failure::input("input file", &shown, why))
+}
+
+/// Reads an input file as [`read_input`] does; the error is the reason alone (for the stage
+/// files of a unit, named by their stage).
+pub fn read_text(path: &Path) -> Result<String, String> {
+    let bad = |why: String| why;
     let meta = match std::fs::metadata(path) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {

@@ -13,7 +13,7 @@ use gearmesh::dynamics::{
 
 use crate::config::Variant;
 use crate::export::num;
-use crate::output_dir::Staging;
+use crate::output_dir::Folder;
 use crate::Failure;
 
 /// Everything a dynamic run produced.
@@ -178,7 +178,7 @@ pub fn run(
     variant: &Variant,
     spec: &DynamicsSpec,
     excitation: ExcitationSamples,
-    staging: &Staging,
+    staging: &Folder,
 ) -> Result<DynamicsRun, Failure> {
     let out = solve(&variant.analysis, spec, excitation)?;
     write_history(staging.create("dynamics.csv")?, out.history_result())
@@ -313,7 +313,7 @@ pub fn summary_json(run: &DynamicsRun) -> serde_json::Value {
 /// Code of the warning of a speed without a steady state in summary.json's `warnings`.
 pub const DYNAMICS_NOT_STEADY: &str = "dynamics_not_steady";
 
-fn add_to_summary(staging: &Staging, run: &DynamicsRun) -> anyhow::Result<()> {
+fn add_to_summary(staging: &Folder, run: &DynamicsRun) -> anyhow::Result<()> {
     let path = staging.path("summary.json");
     let text = std::fs::read_to_string(&path)?;
     let mut doc: serde_json::Value = serde_json::from_str(&text)?;

@@ -18,6 +18,7 @@ pub mod run;
 pub mod runner;
 pub mod table;
 pub mod tolerance;
+pub mod unit;
 
 /// An error with its exit code: bad input or a refused output folder (2), or anything else (1).
 #[derive(Debug)]

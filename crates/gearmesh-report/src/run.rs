@@ -24,7 +24,7 @@ use crate::config::{Loaded, Variant};
 use crate::dynamics_out::{DynamicsRun, ExcitationSamples};
 use crate::export::{self, JsonResult};
 use crate::faults_out::{self, FaultComparison, PassTracker};
-use crate::output_dir::Staging;
+use crate::output_dir::{Folder, Staging};
 use crate::runner::{self, Progress, VariantResult};
 use crate::table::{TableFormat, TableStream};
 use crate::{plots, Failure};
@@ -250,7 +250,7 @@ struct NamedTable<'a, D> {
 }
 
 impl<'a, D: crate::table::Columns> NamedTable<'a, D> {
-    fn create(staging: &Staging, stem: &str, format: TableFormat, def: D) -> anyhow::Result<Self> {
+    fn create(staging: &Folder, stem: &str, format: TableFormat, def: D) -> anyhow::Result<Self> {
         let name = format!("{stem}.{}", format.extension());
         let stream = TableStream::new(staging.create(&name)?, format, def)
             .with_context(|| format!("writing {name}"))?;
@@ -321,7 +321,7 @@ impl SingleSinks<'_> {
 fn solve_single(
     v: &Variant,
     opts: &RunOptions,
-    staging: &Staging,
+    staging: &Folder,
     json: &mut Option<Json>,
     progress: &mut dyn Progress,
 ) -> Result<Single, Failure> {
@@ -386,7 +386,7 @@ fn write_faults(
     v: &Variant,
     passes: PassTracker,
     r: &VariantResult,
-    staging: &Staging,
+    staging: &Folder,
 ) -> Result<FaultComparison, Failure> {
     let cmp = faults_out::compare(v, passes)?;
     faults_out::write_csv(staging.create("faults.csv")?, r, &cmp).context("writing faults.csv")?;
@@ -399,7 +399,7 @@ fn write_faults(
 fn solve_study(
     loaded: &Loaded,
     opts: &RunOptions,
-    staging: &Staging,
+    staging: &Folder,
     json: &mut Option<Json>,
     progress: &mut dyn Progress,
 ) -> Result<Vec<VariantResult>, Failure> {
@@ -465,7 +465,7 @@ fn write_exports(
     opts: &RunOptions,
     results: &[VariantResult],
     study_key: Option<&str>,
-    staging: &Staging,
+    staging: &Folder,
 ) -> Result<(), Failure> {
     for e in &opts.exports {
         match e {
@@ -490,7 +490,7 @@ fn run_tolerance(
     variant: &Variant,
     study: &gearmesh::ToleranceStudy,
     opts: &RunOptions,
-    staging: &Staging,
+    staging: &Folder,
     progress: &mut dyn Progress,
 ) -> Result<gearmesh::ToleranceResult, Failure> {
     let result = crate::tolerance::run(&variant.analysis, study, progress)?;
@@ -507,7 +507,7 @@ fn run_tolerance(
 }
 
 /// The figures of everything the run produced.
-fn render_figures(loaded: &Loaded, out: &RunOutcome, staging: &Staging) -> Result<(), Failure> {
+fn render_figures(loaded: &Loaded, out: &RunOutcome, staging: &Folder) -> Result<(), Failure> {
     let dir = staging.path(".");
     let study_key = loaded.study.as_ref().map(|s| s.key.as_str());
     let first = &loaded.variants[0];
@@ -546,10 +546,26 @@ pub fn run(
 ) -> Result<RunOutcome, Failure> {
     check(loaded, opts)?;
     let staging = Staging::new(&opts.out, "gearmesh run")?;
+    let mut outcome = solve_into(loaded, opts, &staging.root(), progress)?;
+    outcome.files = staging.files().context("listing the results")?;
+    outcome.notes = staging.commit("gearmesh run")?;
+    Ok(outcome)
+}
+
+/// Everything a run writes, into `folder` of a staging folder (the folder itself, or a stage's
+/// sub-folder of a gear unit): the sweep's tables and summary, the exports, the tolerance
+/// study, the dynamics and the figures. [`check`] must have passed; `files` and `notes` of the
+/// outcome are left empty (they belong to the commit).
+pub fn solve_into(
+    loaded: &Loaded,
+    opts: &RunOptions,
+    folder: &Folder,
+    progress: &mut dyn Progress,
+) -> Result<RunOutcome, Failure> {
     let study_key = loaded.study.as_ref().map(|s| s.key.as_str());
     let mut json = match opts.format {
         Format::Json => Some(json_context(JsonResult::new(
-            staging.create("result.json")?,
+            folder.create("result.json")?,
             loaded.study.as_ref(),
         ))?),
         Format::Csv | Format::Parquet => None,
@@ -562,11 +578,11 @@ pub fn run(
     progress.start(total, "positions");
     let (results, fault, excitation) = match loaded.study {
         None => {
-            let s = solve_single(&loaded.variants[0], opts, &staging, &mut json, progress)?;
+            let s = solve_single(&loaded.variants[0], opts, folder, &mut json, progress)?;
             (vec![s.result], s.fault, s.excitation)
         }
         Some(_) => {
-            let r = solve_study(loaded, opts, &staging, &mut json, progress)?;
+            let r = solve_study(loaded, opts, folder, &mut json, progress)?;
             (r, None, None)
         }
     };
@@ -574,17 +590,17 @@ pub fn run(
     if let Some(j) = json {
         json_context(j.finish())?;
     }
-    write_exports(opts, &results, study_key, &staging)?;
+    write_exports(opts, &results, study_key, folder)?;
     let first = &loaded.variants[0];
     let tolerance = match first.analysis.tolerance() {
-        Some(study) => Some(run_tolerance(first, study, opts, &staging, progress)?),
+        Some(study) => Some(run_tolerance(first, study, opts, folder, progress)?),
         None => None,
     };
     let dynamics = match (&first.spec.dynamics, excitation) {
-        (Some(d), Some(x)) => Some(crate::dynamics_out::run(first, d, x, &staging)?),
+        (Some(d), Some(x)) => Some(crate::dynamics_out::run(first, d, x, folder)?),
         _ => None,
     };
-    let mut outcome = RunOutcome {
+    let outcome = RunOutcome {
         results,
         files: Vec::new(),
         tolerance,
@@ -593,10 +609,8 @@ pub fn run(
         notes: Vec::new(),
     };
     if opts.plots {
-        render_figures(loaded, &outcome, &staging)?;
+        render_figures(loaded, &outcome, folder)?;
     }
-    outcome.files = staging.files().context("listing the results")?;
-    outcome.notes = staging.commit("gearmesh run")?;
     Ok(outcome)
 }
 

@@ -357,3 +357,107 @@ pub fn notes_text(unit: &Unit, source: &str) -> String {
     }
     t
 }
+
+/// The file name of the unit input written by `gearmesh import --unit`.
+pub const UNIT_FILE: &str = "unit.toml";
+
+/// Relative tolerance of the check that the stages form one chain (the file's torques, carried
+/// by the import in f64, against the chain's ratios).
+const CHAIN_TOLERANCE: f64 = 1e-9;
+
+/// Checks that `unit`'s stages, in order, form one chain: stage k + 1's pinion torque (and
+/// speed) is stage k's times its ratio z2/z1 (over z2/z1) wherever the file gives both. The
+/// unit input of gearmesh models exactly that chain (docs/input.md §7).
+fn check_chain(unit: &Unit) -> Result<(), String> {
+    for (k, w) in unit.stages.windows(2).enumerate() {
+        let (a, b) = (&w[0], &w[1]);
+        let u = f64::from(a.gear.teeth) / f64::from(a.pinion.teeth);
+        let off = |x: f64, y: f64| (x - y).abs() > CHAIN_TOLERANCE * y.abs();
+        let torque = a.torque_given && b.torque_given && off(a.torque_nm * u, b.torque_nm);
+        let speed = matches!((a.speed_rpm, b.speed_rpm), (Some(x), Some(y)) if off(x / u, y));
+        if torque || speed {
+            return Err(format!(
+                "stage {} (cylindrical_stage {}) is not driven by stage {}'s gear: its pinion torque {} N·m is not {} N·m × {}/{} (or its speed not the carried one); a gearmesh unit is one chain of stages, input first: import without --unit and run the stages one by one",
+                k + 2, b.id, k + 1, num(b.torque_nm), num(a.torque_nm), a.gear.teeth, a.pinion.teeth
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The unit input of `gearmesh import --unit` (`unit.toml`): one `[[stage]]` per stage file,
+/// input first, with the input torque and speed of the first stage's pinion from the file's
+/// loads (where given). An error when the stages do not form one chain ([`check_chain`]).
+pub fn unit_toml(unit: &Unit, source: &str) -> Result<String, String> {
+    check_chain(unit)?;
+    let first = unit.stages.first().ok_or("no stage to write")?;
+    let mut t = String::new();
+    let _ = writeln!(t, "# gearmesh gear unit imported from {source} (REXS {}): {} cylindrical stage(s), input first", unit.version, unit.stages.len());
+    let _ = writeln!(t, "# Run it with `gearmesh run unit.toml -o OUT`: every stage at its own torque and speed, carried");
+    let _ = writeln!(t, "# through the ratios (ideal, lossless: T_k+1 = T_k z2/z1, n_k+1 = n_k z1/z2), one sub-folder per");
+    let _ = writeln!(t, "# stage and unit_summary.csv (docs/input.md §7). The stage files' own [study] (a load spectrum)");
+    let _ = writeln!(
+        t,
+        "# is not run in the unit: run a stage file alone for it.\n"
+    );
+    let _ = writeln!(t, "[unit]");
+    let name = if unit.name.is_empty() {
+        source
+    } else {
+        &unit.name
+    };
+    let _ = writeln!(t, "name = {}", toml_string(name));
+    let _ = writeln!(
+        t,
+        "# {}",
+        if first.torque_given {
+            "the file's torque at the first stage's pinion (external_load torque_around_u_axis, carried)"
+        } else {
+            "no torque in the file: the first stage's default (100 N/mm · b · d_1/2, see its notes)"
+        }
+    );
+    let _ = writeln!(t, "input_torque_nm = {}", num(first.torque_nm));
+    match first.speed_rpm {
+        Some(n) => {
+            let _ = writeln!(
+                t,
+                "# shaft rotational_speed, carried to the first stage's pinion"
+            );
+            let _ = writeln!(t, "input_speed_rpm = {}", num((n * 1e6).round() / 1e6));
+        }
+        None => {
+            let _ = writeln!(t, "# no speed in the file: give the input speed for the mesh frequencies and [dynamics]");
+            let _ = writeln!(t, "# input_speed_rpm = 1500.0");
+        }
+    }
+    for (k, s) in unit.stages.iter().enumerate() {
+        let _ = writeln!(
+            t,
+            "\n[[stage]]\n# cylindrical_stage {} \"{}\", z = {}/{}",
+            s.id, s.name, s.pinion.teeth, s.gear.teeth
+        );
+        let _ = writeln!(t, "name = {}", toml_string(&s.name));
+        let _ = writeln!(t, "input = {}", toml_string(&stage_file_name(k + 1, s)));
+    }
+    let _ = writeln!(
+        t,
+        "\n# each stage's dynamic response at its own speed: remove the leading `# ` to run it"
+    );
+    let _ = writeln!(t, "# [dynamics]\n# damping_ratio = 0.05");
+    Ok(t)
+}
+
+/// A TOML basic string.
+fn toml_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}

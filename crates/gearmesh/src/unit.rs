@@ -20,7 +20,9 @@
 //! Stage k + 1's pinion sits on stage k's gear shaft: T_{k+1} = T_k · z2_k/z1_k and
 //! n_{k+1} = n_k · z1_k/z2_k (ideal: no losses). Every problem of every stage is reported at
 //! once, its key prefixed with the stage (1-based, as the output sub-folders): `stage[2].pinion.teeth`.
-//! The stages' `load.torque_nm` and `dynamics.speed_rpm` are set by the unit.
+//! The stages' `load.torque_nm` and `dynamics.speed_rpm` are set by the unit; a pair file's own
+//! values are replaced (with a note), its `[study]` is not run in the unit (a note; inline, a
+//! `[study]` is an error).
 
 use crate::keys;
 use crate::problems::{InputError, InputProblem, Range};
@@ -427,10 +429,12 @@ fn stage_spec(
         keys::check_unknown_keys(&raw.table, &raw.text, &mut own);
         keys::check_types(&raw.table, &raw.text, &mut own);
     }
-    if raw.table.contains_key("study") {
-        own.push(problem("study", "", "a [study] cannot be part of a unit stage: the unit sets each stage's torque; run the study on the stage's own file"));
-    }
     let mut table = raw.table.clone();
+    if file.is_none() && table.contains_key("study") {
+        own.push(problem("study", "", "a [study] cannot be part of a unit stage: the unit sets each stage's torque; run the study from a pair file"));
+    }
+    // A pair file's study (an imported load spectrum) is the file's alone: not run in the unit.
+    table.remove("study");
     merge(&mut table, shared);
     let spec = match toml::Value::Table(table).try_into::<InputSpec>() {
         Ok(s) => Some(s),
@@ -459,6 +463,9 @@ fn apply_load(
     notes: &mut Vec<String>,
 ) {
     let (t, n) = load;
+    if raw.file.is_some() && raw.table.contains_key("study") {
+        notes.push(format!("stage[{k}] ({}): the [study] of its file is not run in the unit (the unit sets the stage's torque); run the file alone for it", raw.name));
+    }
     let own_torque = raw
         .table
         .get("load")
