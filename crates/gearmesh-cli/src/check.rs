@@ -8,7 +8,8 @@
 
 use std::path::PathBuf;
 
-use gearmesh_report::{check, config, outline, Failure};
+use gearmesh_report::unit::{self, Input, LoadedUnit};
+use gearmesh_report::{check, outline, Failure};
 
 use crate::term::print;
 
@@ -38,9 +39,12 @@ pub struct CheckArgs {
     pub tooth_outline: Option<PathBuf>,
 }
 
-/// Validates and prints the report (to `out`).
+/// Validates and prints the report (to `out`): of the pair, or of every stage of a unit file.
 pub fn run(args: &CheckArgs, out: &mut dyn std::io::Write) -> Result<(), Failure> {
-    let loaded = config::load(args.config.as_deref())?;
+    let loaded = match unit::load_input(args.config.as_deref())? {
+        Input::Pair(loaded) => loaded,
+        Input::Unit(u) => return check_unit(args, &u, out),
+    };
     let text = match args.format {
         CheckFormat::Text => check::report_text(&loaded),
         CheckFormat::Json => {
@@ -58,4 +62,26 @@ pub fn run(args: &CheckArgs, out: &mut dyn std::io::Write) -> Result<(), Failure
         }
     }
     Ok(())
+}
+
+/// The check of a unit file: every stage's report (no tooth outlines: give a stage's file).
+fn check_unit(
+    args: &CheckArgs,
+    u: &LoadedUnit,
+    out: &mut dyn std::io::Write,
+) -> Result<(), Failure> {
+    if args.tooth_outline.is_some() {
+        return Err(Failure::input(
+            "--tooth-outline",
+            "",
+            "is for one pair: give the pair file of the stage instead of the unit file",
+        ));
+    }
+    let text = match args.format {
+        CheckFormat::Text => unit::check_text(u),
+        CheckFormat::Json => {
+            serde_json::to_string_pretty(&unit::check_json(u)).map_err(anyhow::Error::from)? + "\n"
+        }
+    };
+    Ok(print(out, &text)?)
 }

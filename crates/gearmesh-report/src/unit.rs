@@ -355,3 +355,76 @@ pub fn summary_text(u: &LoadedUnit, opts: &RunOptions, rows: &[StageRow]) -> Str
     ));
     t
 }
+
+/// The `gearmesh check` report of a unit: the unit line, then each stage's torque and speed
+/// and its pair report ([`crate::check::report_text`]).
+pub fn check_text(u: &LoadedUnit) -> String {
+    let (t_out, n_out) = u.unit.output();
+    let speed = |n: Option<f64>| n.map_or(String::new(), |n| format!(" at {n:.4} rpm"));
+    let mut t = format!(
+        "gear unit \"{}\": {} stage(s), input {:.4} N·m{}, output {:.4} N·m{} (ideal, no losses)\n",
+        u.unit.name(),
+        u.stages.len(),
+        u.unit.input_torque_nm(),
+        speed(u.unit.input_speed_rpm()),
+        t_out,
+        speed(n_out)
+    );
+    for (k, (s, l)) in u.unit.stages().iter().zip(&u.stages).enumerate() {
+        t.push_str(&format!(
+            "\n== stage {} ({}{}): z = {}/{}, u = {:.6}, T1 = {:.4} N·m{}{}\n",
+            k + 1,
+            s.name(),
+            s.source().map_or(String::new(), |f| format!(", {f}")),
+            s.analysis().pair().pinion.teeth,
+            s.analysis().pair().gear.teeth,
+            s.ratio(),
+            s.torque_nm(),
+            speed(s.speed_rpm()),
+            s.mesh_frequency_hz()
+                .map_or(String::new(), |f| format!(", f_z = {f:.4} Hz")),
+        ));
+        t.push_str(&crate::check::report_text(l));
+    }
+    for n in u.unit.notes() {
+        t.push_str(&format!("note: {n}\n"));
+    }
+    t
+}
+
+/// The `gearmesh check --format json` report of a unit: the unit and each stage's pair report
+/// ([`crate::check::report_json`]) with its torque and speed.
+pub fn check_json(u: &LoadedUnit) -> serde_json::Value {
+    let (t_out, n_out) = u.unit.output();
+    let stages: Vec<serde_json::Value> = u
+        .unit
+        .stages()
+        .iter()
+        .zip(&u.stages)
+        .enumerate()
+        .map(|(k, (s, l))| {
+            serde_json::json!({
+                "stage": k + 1,
+                "name": s.name(),
+                "input": s.source(),
+                "ratio": s.ratio(),
+                "pinion_torque_nm": s.torque_nm(),
+                "pinion_speed_rpm": s.speed_rpm(),
+                "mesh_frequency_hz": s.mesh_frequency_hz(),
+                "check": crate::check::report_json(l),
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "unit": {
+            "name": u.unit.name(),
+            "input_torque_nm": u.unit.input_torque_nm(),
+            "input_speed_rpm": u.unit.input_speed_rpm(),
+            "output_torque_nm": t_out,
+            "output_speed_rpm": n_out,
+            "losses": LOSSES,
+        },
+        "stages": stages,
+        "notes": u.unit.notes(),
+    })
+}
