@@ -503,17 +503,15 @@ impl Unit {
             .filter(|(k, _)| SHARED_TABLES.contains(&k.as_str()))
             .map(|(k, v)| (k.clone(), v.clone()))
             .collect();
-        let mut parsed = Vec::new();
-        for (i, v) in stages.iter().enumerate() {
-            let k = i + 1;
-            let Some(raw) = raw_stage(k, v, read, &mut out) else {
-                continue;
-            };
-            if let Some(spec) = stage_spec(k, &raw, &shared, &mut out) {
-                parsed.push((k, raw, spec));
-            }
-        }
-        if parsed.iter().any(|(_, _, s)| s.dynamics.is_some())
+        let parsed: Vec<Option<(RawStage, InputSpec)>> = (1..)
+            .zip(&stages)
+            .map(|(k, v)| {
+                let raw = raw_stage(k, v, read, &mut out)?;
+                let spec = stage_spec(k, &raw, &shared, &mut out)?;
+                Some((raw, spec))
+            })
+            .collect();
+        if parsed.iter().flatten().any(|(_, s)| s.dynamics.is_some())
             && head.speed.is_none()
             && !table
                 .get("unit")
@@ -521,11 +519,12 @@ impl Unit {
         {
             out.push(problem("unit.input_speed_rpm", "", "is required with [dynamics] (each stage runs at its own speed, this one carried through the ratios)"));
         }
-        if parsed.len() != stages.len() || stages.is_empty() {
+        if stages.is_empty() {
             return Err(InputError { problems: out });
         }
-        // Every stage parsed: its design checks too, so that every problem is reported at once
-        // (with a missing or invalid input torque, at a placeholder torque of 1 N·m).
+        // The design checks of every stage that parsed too, so that every problem is reported at
+        // once (a missing or invalid input torque replaced by 1 N·m, a stage that did not parse
+        // by the ratio 1 in the chain: only the torque-dependent checks can differ then).
         match Self::validate(head, parsed) {
             Ok(unit) if out.is_empty() => Ok(unit),
             Ok(_) => Err(InputError { problems: out }),
@@ -539,18 +538,20 @@ impl Unit {
     /// The stages' analyses at their carried torque and speed.
     fn validate(
         head: Header,
-        parsed: Vec<(usize, RawStage, InputSpec)>,
+        parsed: Vec<Option<(RawStage, InputSpec)>>,
     ) -> Result<Self, InputError> {
         let mut out = Vec::new();
         let torque = head.torque.unwrap_or(1.0);
         let teeth: Vec<(u32, u32)> = parsed
             .iter()
-            .map(|(_, _, s)| teeth(s).unwrap_or((1, 1)))
+            .map(|p| p.as_ref().and_then(|(_, s)| teeth(s)).unwrap_or((1, 1)))
             .collect();
+        let complete = parsed.iter().all(Option::is_some);
         let loads = carry(torque, head.speed, &teeth);
         let mut notes = Vec::new();
         let mut stages = Vec::new();
-        for ((k, raw, mut spec), load) in parsed.into_iter().zip(loads) {
+        for (k, (p, load)) in (1..).zip(parsed.into_iter().zip(loads)) {
+            let Some((raw, mut spec)) = p else { continue };
             apply_load(k, &raw, &mut spec, load, &mut notes);
             match Analysis::try_from(&spec) {
                 Ok(analysis) => stages.push(UnitStage {
@@ -567,7 +568,7 @@ impl Unit {
                 ),
             }
         }
-        if !out.is_empty() {
+        if !out.is_empty() || !complete {
             return Err(InputError { problems: out });
         }
         Ok(Self {
