@@ -171,7 +171,8 @@ pub const COMPONENT_COLUMN_DOCS: &[(&str, &str)] = &[
     ),
 ];
 
-/// Meaning and unit of the columns of `study.csv`, `study_summary.csv` and `table.csv`.
+/// Meaning and unit of the columns of `study.csv`, `study_summary.csv`, `table.csv`, the
+/// dynamics tables and `unit_summary.csv`.
 pub const OTHER_COLUMN_DOCS: &[(&str, &str, &str)] = &[
     ("study.csv", "variant, value", "variant number (1-based) and its study value as written in TOML"),
     ("study.csv", "index", "position index i of the sweep"),
@@ -192,6 +193,13 @@ pub const OTHER_COLUMN_DOCS: &[(&str, &str, &str)] = &[
     ("dynamics_sweep.csv", "dte_mean_um, dte_pp_um, dte_rms_um", "mean, peak-to-peak and RMS about the mean of the DTE (µm)"),
     ("dynamics_sweep.csv", "contact_loss_fraction, back_side_fraction", "fraction of the record without drive-side contact; in back-side contact"),
     ("dynamics_sweep.csv", "force_min_n, steady, response_periods", "smallest mesh force (N); steady state reached; response period in excitation periods"),
+    ("unit_summary.csv", "stage, folder, name, input", "a gear unit's stage (1-based, input first), its sub-folder `stage{k}`, name and pair file (blank inline; docs/input.md §7)"),
+    ("unit_summary.csv", "pinion_teeth, gear_teeth, ratio", "z1, z2 and u = z2/z1"),
+    ("unit_summary.csv", "pinion_torque_nm, pinion_speed_rpm, mesh_frequency_hz", "the stage's pinion torque (N·m) and speed (rpm) carried through the ratios without losses (docs/model.md §25), f_z = z1·n1/60 (Hz); speed and f_z blank without `unit.input_speed_rpm`"),
+    ("unit_summary.csv", "contact_ratio, overlap_ratio, total_contact_ratio", "ε_α, ε_β, ε_γ"),
+    ("unit_summary.csv", "k_mesh_mean_n_per_m, lste_pp_um, k_h_beta_max", "mean K_mesh (N/m), peak-to-peak LSTE (µm), ISO 6336-1 K_Hβ over b/20 strips, as in the stage's summary.json"),
+    ("unit_summary.csv", "iso_c_gamma_alpha_n_per_mm_um", "ISO 6336-1 method B mesh stiffness c_γα (N/(mm·µm)) at the stage's torque"),
+    ("unit_summary.csv", "iso_kv, dynamic_factor", "with `[dynamics]` only (blank otherwise): ISO 6336-1 method B K_v and the dynamic model's largest over static mesh force at the stage's speed"),
 ];
 
 /// The output-column reference as Markdown.
@@ -237,6 +245,7 @@ mod tests {
             .chain(&TABLE_COLUMNS)
             .chain(&crate::dynamics_out::HISTORY_COLUMNS)
             .chain(&crate::dynamics_out::SWEEP_COLUMNS)
+            .chain(&crate::unit::UNIT_SUMMARY_COLUMNS)
         {
             assert!(text.contains(&format!("`{c}`")), "{c}");
         }
