@@ -82,8 +82,8 @@ fn print_json(args: &RunArgs, name: &str, out: &mut dyn Write) -> Result<(), Fai
 /// What `gearmesh run` produced: one pair's run or a unit's.
 #[derive(Debug)]
 pub enum Outcome {
-    /// A pair file's run.
-    Pair(RunOutcome),
+    /// A pair file's run (boxed: the larger of the two).
+    Pair(Box<RunOutcome>),
     /// A unit file's run.
     Unit(UnitOutcome),
 }
@@ -91,7 +91,7 @@ pub enum Outcome {
 /// `gearmesh run`: a pair file (or the default) by [`run_pair`], a unit file by [`run_unit`].
 pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<Outcome, Failure> {
     match unit::load_input(args.config.as_deref())? {
-        Input::Pair(loaded) => run_pair(&loaded, args, out).map(Outcome::Pair),
+        Input::Pair(loaded) => run_pair(&loaded, args, out).map(|o| Outcome::Pair(Box::new(o))),
         Input::Unit(u) => run_unit(&u, args, out).map(Outcome::Unit),
     }
 }

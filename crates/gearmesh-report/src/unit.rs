@@ -31,8 +31,8 @@ pub struct LoadedUnit {
 /// An input file: one pair (with its study) or a gear unit.
 #[derive(Debug, Clone)]
 pub enum Input {
-    /// A pair file.
-    Pair(Loaded),
+    /// A pair file (boxed: a pair's input is large, a unit's is a few pointers).
+    Pair(Box<Loaded>),
     /// A unit file (`[unit]`, `[[stage]]`).
     Unit(LoadedUnit),
 }
@@ -41,14 +41,14 @@ pub enum Input {
 /// `[[stage]]`, else a pair file.
 pub fn load_input(config: Option<&Path>) -> Result<Input, Failure> {
     let Some(path) = config else {
-        return Ok(Input::Pair(config::load(None)?));
+        return Ok(Input::Pair(Box::new(config::load(None)?)));
     };
     let text = config::read_input(path)?;
     if gearmesh::unit::is_unit_text(&text) {
         let base = path.parent().unwrap_or(Path::new(""));
         return Ok(Input::Unit(load_text(&text, base)?));
     }
-    Ok(Input::Pair(config::load_text(&text)?))
+    Ok(Input::Pair(Box::new(config::load_text(&text)?)))
 }
 
 /// Loads a unit's text, its stage files read relative to `base` (the unit file's folder).

@@ -511,12 +511,10 @@ impl Unit {
                 Some((raw, spec))
             })
             .collect();
-        if parsed.iter().flatten().any(|(_, s)| s.dynamics.is_some())
-            && head.speed.is_none()
-            && !table
-                .get("unit")
-                .is_some_and(|u| u.get("input_speed_rpm").is_some())
-        {
+        let speed_given = table
+            .get("unit")
+            .is_some_and(|u| u.get("input_speed_rpm").is_some());
+        if parsed.iter().flatten().any(|(_, s)| s.dynamics.is_some()) && !speed_given {
             out.push(problem("unit.input_speed_rpm", "", "is required with [dynamics] (each stage runs at its own speed, this one carried through the ratios)"));
         }
         if stages.is_empty() {
