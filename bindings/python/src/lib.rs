@@ -6,6 +6,8 @@
 //!   with numpy arrays;
 //! - `dynamics(config, speed_rpm=None)` — the dynamic mesh model over a speed list
 //!   (`dynamics.rs`), returned as a `Dynamics` with numpy arrays;
+//! - `import_rexs(path)` / `run_unit(config)` — gear units: the stages of a REXS file as
+//!   configs, and a unit run as `gearmesh run UNIT.toml` (`unit.rs`);
 //! - `GearPair(config)` — the prepared pair (`PreparedPair`, built once) for the warm path:
 //!   `.solve(torque_nm=..., deviations=...)`, `.sweep_torque(torques)`, `.geometry()`.
 //!
@@ -19,6 +21,7 @@ mod errors;
 mod export;
 mod solve;
 mod study;
+mod unit;
 
 use gearmesh::PreparedDeviations;
 use gearmesh::{Analysis, InputSpec, PreparedPair};
@@ -516,6 +519,8 @@ fn _raise_engine_error(py: Python<'_>, kind: &str) -> PyResult<()> {
 fn _gearmesh(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_config, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(unit::import_rexs, m)?)?;
+    m.add_function(wrap_pyfunction!(unit::_run_unit, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::dynamics_py, m)?)?;
     m.add_class::<dynamics::DynamicsResult>()?;
     m.add_function(wrap_pyfunction!(_raise_engine_error, m)?)?;

@@ -13,6 +13,7 @@ use gearmesh::InputError;
 use serde::Serialize;
 
 use crate::config::{self, Loaded, Variant};
+use crate::dynamics_out::{DynamicsRun, ExcitationSamples};
 use crate::output_dir::Staging;
 use crate::run::{self, RunOptions, RunOutcome};
 use crate::runner::Progress;
@@ -123,18 +124,83 @@ pub struct StageRow {
     pub dynamic_factor: Option<f64>,
 }
 
-/// The unit summary's rows from the stages and their outcomes.
-pub fn summary_rows(unit: &Unit, outcomes: &[RunOutcome]) -> Vec<StageRow> {
+/// What the unit summary reads of a stage's run: its summary and its dynamics.
+#[derive(Debug, Clone, Copy)]
+pub struct StageResults<'a> {
+    /// The sweep's summary.
+    pub summary: &'a gearmesh::Summary,
+    /// The dynamic response at the stage's speed, with `[dynamics]`.
+    pub dynamics: Option<&'a DynamicsRun>,
+}
+
+impl<'a> From<&'a RunOutcome> for StageResults<'a> {
+    fn from(o: &'a RunOutcome) -> Self {
+        Self {
+            summary: &o.results[0].summary,
+            dynamics: o.dynamics.as_ref(),
+        }
+    }
+}
+
+/// One stage solved in memory (the Python `run_unit`): the sweep's result and the dynamics.
+#[derive(Debug)]
+pub struct StageSolve {
+    /// The sweep.
+    pub result: crate::runner::VariantResult,
+    /// The dynamic response, with `[dynamics]`.
+    pub dynamics: Option<DynamicsRun>,
+}
+
+impl<'a> From<&'a StageSolve> for StageResults<'a> {
+    fn from(s: &'a StageSolve) -> Self {
+        Self {
+            summary: &s.result.summary,
+            dynamics: s.dynamics.as_ref(),
+        }
+    }
+}
+
+/// Solves every stage of `u` without writing anything: the sweep (through the report's
+/// runner, as `gearmesh run` does) and, with `[dynamics]`, the dynamic model on its excitation.
+pub fn solve_stages(
+    u: &LoadedUnit,
+    progress: &mut dyn Progress,
+) -> Result<Vec<StageSolve>, Failure> {
+    let mut out = Vec::new();
+    for l in &u.stages {
+        let v = &l.variants[0];
+        let mut x = v
+            .spec
+            .dynamics
+            .is_some()
+            .then(|| ExcitationSamples::new(&v.analysis));
+        let result = crate::runner::solve(v, progress, |p| {
+            if let Some(x) = x.as_mut() {
+                x.push(p);
+            }
+            Ok(())
+        })?;
+        let dynamics = match (&v.spec.dynamics, x) {
+            (Some(d), Some(x)) => Some(crate::dynamics_out::solve(&v.analysis, d, x)?),
+            _ => None,
+        };
+        out.push(StageSolve { result, dynamics });
+    }
+    Ok(out)
+}
+
+/// The unit summary's rows from the stages and what their runs produced.
+pub fn summary_rows(unit: &Unit, results: &[StageResults<'_>]) -> Vec<StageRow> {
     unit.stages()
         .iter()
-        .zip(outcomes)
+        .zip(results)
         .enumerate()
         .map(|(i, (s, o))| {
             let a = s.analysis();
-            let sum = &o.results[0].summary;
+            let sum = o.summary;
             let p = a.pair();
             let iso = gearmesh::iso6336::method_b(p, a.torque());
-            let dynamics = o.dynamics.as_ref().and_then(|d| {
+            let dynamics = o.dynamics.and_then(|d| {
                 let r = d.results.first()?;
                 Some((d.iso.kv(r.speed_rpm), r.dynamic_factor))
             });
@@ -294,7 +360,8 @@ pub fn run_unit(
         })?;
         stages.push(o);
     }
-    let rows = summary_rows(&u.unit, &stages);
+    let results: Vec<StageResults<'_>> = stages.iter().map(StageResults::from).collect();
+    let rows = summary_rows(&u.unit, &results);
     let mut w = staging.create("unit_summary.json")?;
     serde_json::to_writer_pretty(&mut w, &summary_json(&u.unit, &rows))
         .map_err(anyhow::Error::from)

@@ -19,6 +19,9 @@ A file with a ``[study]`` or ``[tolerance]`` table gives a :class:`StudyResult` 
 :class:`ToleranceResult`; ``run_many(configs, client=None)`` runs many designs on all cores or
 on a Dask cluster and keeps every design's result or its error, by index.
 
+Gear units: ``import_rexs(path)`` gives the stages of a REXS file as configs, ``run_unit(config)``
+runs a unit (``[unit]`` + ``[[stage]]``) as ``gearmesh run`` does.
+
 Bad input raises ``ValueError`` with the CLI's message; a solver failure ``RuntimeError``.
 """
 
@@ -36,6 +39,7 @@ from ._gearmesh import (
 from ._gearmesh import run as _run
 from ._many import BatchResult, DesignFailure, run_many
 from ._study import StudyResult, ToleranceResult, wrap as _wrap
+from ._unit import RexsImport, UnitResult, import_rexs, run_unit
 
 
 def run(config: Any = None) -> Union[Result, StudyResult, ToleranceResult]:
@@ -53,11 +57,15 @@ __all__ = [
     "GearPair",
     "GearmeshWarning",
     "Result",
+    "RexsImport",
     "StudyResult",
     "ToleranceResult",
+    "UnitResult",
     "__version__",
     "default_config",
     "dynamics",
+    "import_rexs",
     "run",
     "run_many",
+    "run_unit",
 ]

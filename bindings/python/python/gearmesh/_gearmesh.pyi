@@ -1,7 +1,7 @@
 """Type stubs of the native module ``gearmesh._gearmesh`` (re-exported by ``gearmesh``)."""
 
 import os
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -168,3 +168,12 @@ def dynamics(
 ) -> Dynamics:
     """The dynamic mesh model over the ``[dynamics]`` speeds of ``config`` (or ``speed_rpm``,
     which replaces them and supplies a ``[dynamics]`` table with its defaults when needed)."""
+
+
+def import_rexs(path: Any) -> Dict[str, Any]:
+    """The stages of a REXS file: {"stages": [config, ...], "warnings": [...], "unit": config or None}."""
+    ...
+
+def _run_unit(config: Any = None) -> Tuple[Dict[str, Any], List[Dict[str, Any]]]:
+    """A unit run: (unit_summary.json as a dict, each stage's config)."""
+    ...
