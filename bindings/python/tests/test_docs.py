@@ -33,6 +33,7 @@ def test_readme_python_example_runs(tmp_path, monkeypatch):
     assert (tmp_path / "out" / "mesh.parquet").is_file()
     assert isinstance(scope["study"], gearmesh.StudyResult) and len(scope["study"]) == 4
     assert isinstance(scope["tol"], gearmesh.ToleranceResult)
+    assert isinstance(scope["unit"], gearmesh.UnitResult) and len(scope["unit"]) == 2
 
 
 def test_plot_example_writes_a_png(tmp_path):
