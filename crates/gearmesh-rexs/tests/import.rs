@@ -429,3 +429,39 @@ fn generated_inputs_run() {
         assert!(r.summary.k_mesh_mean_n_per_m > 0.0);
     }
 }
+
+/// `gearmesh import --unit`: the unit input references every stage file in order with the input
+/// torque and speed of the first stage, reads back as a unit the engine accepts with those files,
+/// and is refused when the stages are not one chain.
+#[test]
+fn the_unit_input_is_one_chain_of_the_stage_files() {
+    use gearmesh_rexs::toml_out::{stage_file_name, unit_toml};
+    let u = unit("two_stage_1.1.rexs");
+    let text = unit_toml(&u, "two_stage_1.1.rexs").unwrap();
+    assert!(text.contains("input_torque_nm = 85.0"), "{text}");
+    assert!(text.contains("input_speed_rpm = 1450.0"), "{text}");
+    let files: Vec<(String, String)> = (1..=u.stages.len())
+        .map(|k| (stage_file_name(k, &u.stages[k - 1]), stage_toml(&u, k, "x")))
+        .collect();
+    let mut read = |n: &str| {
+        files
+            .iter()
+            .find(|f| f.0 == n)
+            .map(|f| f.1.clone())
+            .ok_or_else(|| format!("no {n}"))
+    };
+    let parsed = gearmesh::unit::Unit::parse(&text, &mut read).unwrap_or_else(|e| panic!("{e}"));
+    let s = parsed.stages();
+    assert_eq!(s.len(), 2);
+    // 85 N·m × 43/19 on stage 2, as the import carried it into the stage file (no note).
+    assert!((s[1].torque_nm() - 85.0 * 43.0 / 19.0).abs() < 1e-9);
+    assert!(parsed.notes().is_empty(), "{:?}", parsed.notes());
+    // Stages out of chain order: refused, naming the stage.
+    let mut swapped = u.clone();
+    swapped.stages.swap(0, 1);
+    let e = unit_toml(&swapped, "x").unwrap_err();
+    assert!(
+        e.contains("stage 2 (cylindrical_stage 10) is not driven by stage 1's gear"),
+        "{e}"
+    );
+}
