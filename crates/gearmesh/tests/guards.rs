@@ -106,27 +106,41 @@ fn physical_designs_pass_within_the_stated_bound() {
             if p.extension().is_none_or(|x| x != "toml") {
                 continue;
             }
-            let mut t: toml::Table = toml::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
-            t.remove("study");
-            let a = Analysis::from_toml(&toml::to_string(&t).unwrap())
-                .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            let r = iso_ratio(&a);
-            // A helical pair (docs/model.md §22.7): the whole-face transverse section against
-            // c′ = c′_th … cos β — 0.97 for examples/helical_automotive.toml; the guard's bound
-            // [1/5, 5] is the same for both.
-            // An internal pair (docs/model.md §24): 1.02 for examples/internal_planetary.toml —
-            // the ring tooth and the concave contact are stiffer, while ISO's q′ only sets
-            // z_n2 = ∞.
-            let hi = if a.pair().helix.is_spur() && !a.pair().is_internal() {
-                0.9
-            } else {
-                1.1
-            };
-            assert!((0.4..hi).contains(&r), "{}: {r}", p.display());
-            n += 1;
+            let text = std::fs::read_to_string(&p).unwrap();
+            for a in example_analyses(&p, &text) {
+                let r = iso_ratio(&a);
+                // A helical pair (docs/model.md §22.7): the whole-face transverse section against
+                // c′ = c′_th … cos β — 0.97 for examples/helical_automotive.toml; the guard's bound
+                // [1/5, 5] is the same for both.
+                // An internal pair (docs/model.md §24): 1.02 for examples/internal_planetary.toml —
+                // the ring tooth and the concave contact are stiffer, while ISO's q′ only sets
+                // z_n2 = ∞.
+                let hi = if a.pair().helix.is_spur() && !a.pair().is_internal() {
+                    0.9
+                } else {
+                    1.1
+                };
+                assert!((0.4..hi).contains(&r), "{}: {r}", p.display());
+                n += 1;
+            }
         }
     }
     assert!(n >= 15, "{n} examples");
+}
+
+/// The pair of an example file (its first study variant), or every stage of a unit file.
+fn example_analyses(path: &std::path::Path, text: &str) -> Vec<Analysis> {
+    if gearmesh::unit::is_unit_text(text) {
+        let dir = path.parent().unwrap().to_path_buf();
+        let mut read = |f: &str| std::fs::read_to_string(dir.join(f)).map_err(|e| e.to_string());
+        let unit = gearmesh::unit::Unit::parse(text, &mut read)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        return unit.stages().iter().map(|s| s.analysis().clone()).collect();
+    }
+    let mut t: toml::Table = toml::from_str(text).unwrap();
+    t.remove("study");
+    vec![Analysis::from_toml(&toml::to_string(&t).unwrap())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))]
 }
 
 #[test]
