@@ -25,7 +25,9 @@ pub enum CheckFormat {
 /// Arguments of `gearmesh check`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct CheckArgs {
-    /// Input file (TOML). Without it, the built-in default case (the paper's Table 1 pair).
+    /// Input file (TOML): a pair, or a gear unit (`[unit]` and `[[stage]]`: every stage's report
+    /// with its torque and speed). Without it, the built-in default case (the paper's Table 1
+    /// pair).
     pub config: Option<PathBuf>,
     /// Report format.
     #[arg(long, value_enum, default_value_t = CheckFormat::Text)]

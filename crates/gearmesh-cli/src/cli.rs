@@ -76,7 +76,9 @@ impl Format {
 /// Arguments of `gearmesh run`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RunArgs {
-    /// Input file (TOML). Without it, the built-in default: the paper's Table 1 pair,
+    /// Input file (TOML): a pair, or a gear unit (`[unit]` and `[[stage]]` tables, docs/input.md
+    /// §7: every stage at its carried torque and speed into `OUT/stage{k}/`, plus
+    /// `unit_summary.csv`). Without it, the built-in default: the paper's Table 1 pair,
     /// r_int = 6 mm, T0 = 40 N·m, nonlinear contact, coupling on, 360 positions.
     pub config: Option<PathBuf>,
     /// Output folder. Replaced only if it holds exactly an earlier gearmesh result (its
