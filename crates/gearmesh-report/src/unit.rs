@@ -495,3 +495,55 @@ pub fn check_json(u: &LoadedUnit) -> serde_json::Value {
         "notes": u.unit.notes(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PAIR: &str = "[pair]\nmodule_mm = 2.0\nface_width_mm = 20.0\n[pinion]\nteeth = 20\nbore_radius_mm = 8.0\n[gear]\nteeth = 40\nbore_radius_mm = 15.0\n[sweep]\npositions_per_cycle = 24\n";
+
+    #[test]
+    fn stage_files_are_read_beside_the_unit_and_each_stage_gets_its_folder() {
+        let tmp = tempfile::tempdir().unwrap();
+        std::fs::create_dir(tmp.path().join("pairs")).unwrap();
+        std::fs::write(tmp.path().join("pairs/first.toml"), PAIR).unwrap();
+        let text = "[unit]\ninput_torque_nm = 50.0\ninput_speed_rpm = 600.0\n[[stage]]\ninput = \"pairs/first.toml\"\n[[stage]]\ninput = \"pairs/first.toml\"\n";
+        let u = load_text(text, tmp.path()).unwrap_or_else(|e| panic!("{e}"));
+        // Both stages 20/40: the second at 100 N·m and 300 rpm.
+        assert!((u.stages[1].variants[0].analysis.torque() - 100.0).abs() < 1e-12);
+        let mut opts = RunOptions::new(tmp.path().join("out"));
+        opts.plots = false;
+        opts.components = false;
+        let o = run_unit(&u, &opts, &mut ()).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            o.files,
+            [
+                "stage1/mesh.csv",
+                "stage1/summary.json",
+                "stage2/mesh.csv",
+                "stage2/summary.json",
+                "unit_summary.csv",
+                "unit_summary.json"
+            ]
+        );
+        let f = o.rows[1].mesh_frequency_hz.unwrap();
+        assert!((f - 20.0 * 300.0 / 60.0).abs() < 1e-9, "{f}");
+        // The in-memory path (Python's run_unit) gives the same rows.
+        let solved = solve_stages(&u, &mut ()).unwrap();
+        let results: Vec<StageResults<'_>> = solved.iter().map(StageResults::from).collect();
+        assert_eq!(summary_rows(&u.unit, &results), o.rows);
+        // A stage file that is not there is named with its stage.
+        let e = load_text(
+            &text.replace("pairs/first.toml\"\n[[", "pairs/none.toml\"\n[["),
+            tmp.path(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains(
+                "stage[1].input = \"pairs/none.toml\": cannot read input file: no such file"
+            ),
+            "{e}"
+        );
+    }
+}
