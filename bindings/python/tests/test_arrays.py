@@ -82,6 +82,7 @@ def test_to_pandas(res):
     # The CLI's mesh.csv columns, units in the names.
     assert list(df.columns) == [
         "angle_deg", "k_mesh_n_per_m", "nste_um", "lste_um", "loaded_pairs", "face_load_factor",
+        "k_h_beta",
         "s1_mm", "f1_n", "lsr1", "s2_mm", "f2_n", "lsr2",
         "pinion_tooth1", "gear_tooth1", "pinion_tooth2", "gear_tooth2",
     ]
