@@ -198,7 +198,7 @@ pub const OTHER_COLUMN_DOCS: &[(&str, &str, &str)] = &[
     ("unit_summary.csv", "pinion_torque_nm, pinion_speed_rpm, mesh_frequency_hz", "the stage's pinion torque (N·m) and speed (rpm) carried through the ratios without losses (docs/model.md §25), f_z = z1·n1/60 (Hz); speed and f_z blank without `unit.input_speed_rpm`"),
     ("unit_summary.csv", "contact_ratio, overlap_ratio, total_contact_ratio", "ε_α, ε_β, ε_γ"),
     ("unit_summary.csv", "k_mesh_mean_n_per_m, lste_pp_um, k_h_beta_max", "mean K_mesh (N/m), peak-to-peak LSTE (µm), ISO 6336-1 K_Hβ over b/20 strips, as in the stage's summary.json"),
-    ("unit_summary.csv", "iso_c_gamma_alpha_n_per_mm_um", "ISO 6336-1 method B mesh stiffness c_γα (N/(mm·µm)) at the stage's torque"),
+    ("unit_summary.csv", "iso_k_h_beta, iso_c_gamma_alpha_n_per_mm_um", "ISO 6336-1:2019 method C K_Hβ (summary.json's `iso6336.k_h_beta`) and method B mesh stiffness c_γα (N/(mm·µm)) at the stage's torque"),
     ("unit_summary.csv", "iso_kv, dynamic_factor", "with `[dynamics]` only (blank otherwise): ISO 6336-1 method B K_v and the dynamic model's largest over static mesh force at the stage's speed"),
 ];
 

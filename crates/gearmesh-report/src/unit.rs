@@ -114,6 +114,9 @@ pub struct StageRow {
     pub lste_pp_um: f64,
     /// ISO 6336-1 face load factor K_Hβ over b/20 strips (largest over the sweep).
     pub k_h_beta_max: f64,
+    /// ISO 6336-1:2019 method C face load factor K_Hβ (the engine's, as in summary.json's
+    /// `iso6336.k_h_beta`), beside the model's `k_h_beta_max`.
+    pub iso_k_h_beta: f64,
     /// ISO 6336-1 method B mesh stiffness c_γα (N/(mm·µm)).
     pub iso_c_gamma_alpha_n_per_mm_um: f64,
     /// ISO 6336-1 method B dynamic factor K_v at the stage's speed: only with `[dynamics]`
@@ -221,6 +224,7 @@ pub fn summary_rows(unit: &Unit, results: &[StageResults<'_>]) -> Vec<StageRow> 
                 k_mesh_mean_n_per_m: sum.k_mesh_mean_n_per_m,
                 lste_pp_um: sum.lste_pp_um,
                 k_h_beta_max: sum.k_h_beta_max,
+                iso_k_h_beta: a.iso_face_load_factor().k_h_beta,
                 iso_c_gamma_alpha_n_per_mm_um: iso.c_mesh,
                 iso_kv: dynamics.map(|d| d.0),
                 dynamic_factor: dynamics.map(|d| d.1),
@@ -230,7 +234,7 @@ pub fn summary_rows(unit: &Unit, results: &[StageResults<'_>]) -> Vec<StageRow> 
 }
 
 /// Columns of `unit_summary.csv` (the fields of [`StageRow`], in order).
-pub const UNIT_SUMMARY_COLUMNS: [&str; 19] = [
+pub const UNIT_SUMMARY_COLUMNS: [&str; 20] = [
     "stage",
     "folder",
     "name",
@@ -247,6 +251,7 @@ pub const UNIT_SUMMARY_COLUMNS: [&str; 19] = [
     "k_mesh_mean_n_per_m",
     "lste_pp_um",
     "k_h_beta_max",
+    "iso_k_h_beta",
     "iso_c_gamma_alpha_n_per_mm_um",
     "iso_kv",
     "dynamic_factor",
@@ -289,6 +294,7 @@ impl Rows<StageRow> for UnitSummaryTable {
             .float(r.k_mesh_mean_n_per_m)
             .float(r.lste_pp_um)
             .float(r.k_h_beta_max)
+            .float(r.iso_k_h_beta)
             .float(r.iso_c_gamma_alpha_n_per_mm_um)
             .opt(r.iso_kv)
             .opt(r.dynamic_factor);
