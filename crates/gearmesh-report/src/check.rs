@@ -90,7 +90,12 @@ fn gear_table(s: &mut String, v: &Variant) {
     };
     let _ = writeln!(s, "  {:<28}{:>12}{:>12}", "", "pinion", "gear");
     row(s, "teeth z", &|g| g.teeth.to_string());
-    row(s, "profile shift x", &|g| format!("{}", g.profile_shift));
+    // Stored transverse (× cos β, gearmesh::geometry::helical); shown as given, in units of m_n.
+    let cos_beta = p.helix.helix_angle.cos();
+    row(s, "profile shift x", &|g| {
+        let x = format!("{:.6}", g.profile_shift / cos_beta);
+        x.trim_end_matches('0').trim_end_matches('.').to_string()
+    });
     row(s, "pitch radius R (mm)", &|g| mm(g.pitch_radius));
     row(s, "base radius R_b (mm)", &|g| mm(g.base_radius));
     row(s, "tip radius R_a (mm)", &|g| mm(g.tip_radius));

@@ -14,7 +14,7 @@ mod gear;
 mod loads;
 
 pub use gear::{backlash_mm, zero_backlash_center_distance, EndRelief, GearData, Rack, TipRelief};
-pub use loads::LoadCaseLoad;
+pub use loads::{LoadCaseLoad, MAX_STUDY_VALUES};
 
 /// Why a note was made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -16,8 +16,7 @@ fn num(v: f64) -> String {
     }
 }
 
-/// Most values of a gearmesh `[study]` (docs/input.md §1).
-pub const MAX_STUDY_VALUES: usize = 16;
+pub use crate::stage::MAX_STUDY_VALUES;
 
 /// The file name of stage `k` (1-based) in the output folder.
 pub fn stage_file_name(k: usize, stage: &Stage) -> String {

@@ -9,6 +9,9 @@ use crate::stage::{value, Note, NoteKind, Stage};
 use crate::units::Quantity;
 use crate::RexsError;
 
+/// Most values of a gearmesh `[study]` (docs/input.md §1).
+pub const MAX_STUDY_VALUES: usize = 16;
+
 /// Nominal line load for a stage without a torque in the file (N/mm): T = w b d_1 / 2, a light
 /// to moderate load (ISO 6336 method B needs F_t/b ≥ 100 N/mm for its stiffness values).
 pub const DEFAULT_LINE_LOAD_N_PER_MM: f64 = 100.0;
@@ -178,7 +181,7 @@ pub(crate) fn apply(doc: &Document, stages: &mut [Stage]) -> Result<(), RexsErro
         let mut distinct: Vec<f64> = s.load_cases.iter().map(|c| c.torque_nm).collect();
         distinct.sort_by(f64::total_cmp);
         distinct.dedup();
-        if distinct.len() > crate::toml_out::MAX_STUDY_VALUES {
+        if distinct.len() > MAX_STUDY_VALUES {
             s.notes.push(Note::new(
                 NoteKind::Info,
                 None,
@@ -186,7 +189,7 @@ pub(crate) fn apply(doc: &Document, stages: &mut [Stage]) -> Result<(), RexsErro
                 format!(
                     "the load spectrum has {} distinct torques at this stage; the [study] takes the first {} load cases' torques (gearmesh's limit of a study)",
                     distinct.len(),
-                    crate::toml_out::MAX_STUDY_VALUES
+                    MAX_STUDY_VALUES
                 ),
             ));
         }
