@@ -3,23 +3,13 @@
 //! nothing; a folder holding anything else is refused untouched.
 
 mod common;
-use common::{gearmesh, text};
+use common::{entries, gearmesh, text};
 use std::path::{Path, PathBuf};
 
 fn rexs(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../gearmesh-rexs/tests/data")
         .join(name)
-}
-
-fn entries(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 #[test]

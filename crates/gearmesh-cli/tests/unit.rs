@@ -4,23 +4,13 @@
 //! those single runs'; the hand-calculated example; a bad stage exits 2 naming the stage.
 
 mod common;
-use common::{gearmesh, text};
+use common::{entries, gearmesh, text};
 use std::path::{Path, PathBuf};
 
 fn repo(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../..")
         .join(rel)
-}
-
-fn entries(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 fn json(path: &Path) -> serde_json::Value {
