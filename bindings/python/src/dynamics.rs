@@ -134,15 +134,7 @@ fn prepare(
             .driver()
             .parallel(true)
             .run(&mut |p: &gearmesh::SweepPoint| samples.push(p))?;
-        dynamics_out::prepare(analysis, cfg, samples).map_err(|e| match e {
-            gearmesh_report::Failure::Input(e) => BindError::Input(e),
-            e => BindError::Internal(
-                format!("{e}")
-                    .trim_start_matches("error: ")
-                    .trim_end()
-                    .to_string(),
-            ),
-        })
+        dynamics_out::prepare(analysis, cfg, samples).map_err(crate::errors::failure)
     })
 }
 

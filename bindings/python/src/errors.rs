@@ -101,3 +101,16 @@ impl From<BindError> for PyErr {
 
 /// Result alias of the binding.
 pub type BindResult<T> = Result<T, BindError>;
+
+/// A `gearmesh_report::Failure` as the binding's error.
+pub fn failure(e: gearmesh_report::Failure) -> BindError {
+    match e {
+        gearmesh_report::Failure::Input(e) => BindError::Input(e),
+        e => BindError::Internal(
+            format!("{e}")
+                .trim_start_matches("error: ")
+                .trim_end()
+                .to_string(),
+        ),
+    }
+}

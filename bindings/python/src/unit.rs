@@ -13,20 +13,7 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::config::{self, Source};
 use crate::convert::{json_to_py, table_to_py};
-use crate::errors::{BindError, BindResult};
-
-/// A `gearmesh_report::Failure` as the binding's error.
-fn failure(e: gearmesh_report::Failure) -> BindError {
-    match e {
-        gearmesh_report::Failure::Input(e) => BindError::Input(e),
-        e => BindError::Internal(
-            format!("{e}")
-                .trim_start_matches("error: ")
-                .trim_end()
-                .to_string(),
-        ),
-    }
-}
+use crate::errors::{failure, BindError, BindResult};
 
 /// Every stage's input text of `unit`, validated, with the warnings of the import (the file's,
 /// then each stage's, named by its file).

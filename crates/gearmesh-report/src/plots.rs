@@ -857,6 +857,38 @@ fn zone_note(set: &FigureSet) -> &'static str {
 /// The multi-pair zones are shaded for every variant or for none: when all variants share
 /// them (within 10⁻⁶ of the x span) they are shaded once; when they differ, not at all (one
 /// variant's zones under the others' curves would mislead).
+/// The zone shading of figures (a) and (b): the first variant's loaded-pair zones over its
+/// trace, drawn when every variant has the same zones ([`shared_zones`]).
+fn shade_trace_zones<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    set: &FigureSet,
+    x: (f64, f64),
+    y: (f64, f64),
+    entries: &mut Entries,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let vs = set.variants;
+    let traces: Vec<(Vec<f64>, Vec<u8>)> = vs
+        .iter()
+        .map(|v| (v.trace.angle_deg.clone(), v.trace.loaded.clone()))
+        .collect();
+    if !shared_zones(&traces, x.1) {
+        return Ok(());
+    }
+    let t = &vs[0].trace;
+    shade(
+        chart,
+        &t.angle_deg,
+        &t.loaded,
+        x,
+        y,
+        zone_note(set),
+        entries,
+    )
+}
+
 fn shared_zones(series: &[(Vec<f64>, Vec<u8>)], end: f64) -> bool {
     let Some((a0, l0)) = series.first() else {
         return false;
@@ -897,21 +929,7 @@ where
         &format!("Mesh stiffness K_mesh (10{} N/m)", superscript(e)),
         2,
     )?;
-    let traces: Vec<(Vec<f64>, Vec<u8>)> = vs
-        .iter()
-        .map(|v| (v.trace.angle_deg.clone(), v.trace.loaded.clone()))
-        .collect();
-    if shared_zones(&traces, x.1) {
-        shade(
-            &mut chart,
-            &vs[0].trace.angle_deg,
-            &vs[0].trace.loaded,
-            x,
-            y,
-            zone_note(set),
-            &mut entries,
-        )?;
-    }
+    shade_trace_zones(&mut chart, set, x, y, &mut entries)?;
     // Where a tip corner outside the path of contact carries load (docs/model.md §23.2): a band
     // along the bottom of the plot, for every variant that has such contact, stacked in the
     // variant's colour (one legend entry).
@@ -1024,21 +1042,7 @@ where
         "Transmission error along the line of action (µm)",
         decimals,
     )?;
-    let traces: Vec<(Vec<f64>, Vec<u8>)> = vs
-        .iter()
-        .map(|v| (v.trace.angle_deg.clone(), v.trace.loaded.clone()))
-        .collect();
-    if shared_zones(&traces, x.1) {
-        shade(
-            &mut chart,
-            &vs[0].trace.angle_deg,
-            &vs[0].trace.loaded,
-            x,
-            y,
-            zone_note(set),
-            &mut entries,
-        )?;
-    }
+    shade_trace_zones(&mut chart, set, x, y, &mut entries)?;
     for (i, v) in vs.iter().enumerate() {
         let c = colour(i, vs.len());
         let t = &v.trace;
