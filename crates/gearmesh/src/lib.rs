@@ -53,6 +53,7 @@ pub mod model;
 pub mod monte_carlo;
 pub mod numerics;
 pub mod problems;
+pub mod signatures;
 pub mod solver;
 pub mod spec;
 pub mod stiffness;

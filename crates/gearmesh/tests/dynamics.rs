@@ -95,6 +95,20 @@ fn linear_steady_response_matches_the_closed_form() {
         );
         // The mean is the static deflection F/k (the excitation has zero mean).
         assert!((r.dte_mean_um * 1e-6 - f / k).abs() < 1e-3 * f / k);
+        // The order spectrum reads the same amplitude at the mesh order Z, and the phase of
+        // H = (k + icω)/(k − mω² + icω) on e = a cos(Zθ − π/2): arg H − π/2 (2e-3 rad: the
+        // phase's sensitivity to the frequency error, at most 1/ζ times (ωh)²/12).
+        let sp = r.spectra.as_ref().unwrap();
+        let h = sp.dte.spectrum.order_step();
+        let bin = (f64::from(Z) / h).round() as usize;
+        let (amp_s, phase_s) = (sp.dte.spectrum.amplitude(bin), sp.dte.spectrum.phase(bin));
+        assert!(
+            (amp_s / expect - 1.0).abs() < 1e-3,
+            "{amp_s:e} vs {expect:e}"
+        );
+        let arg_h = (c * w).atan2(k) - (c * w).atan2(k - M_E * w * w);
+        let dphi = (phase_s - (arg_h - PI / 2.0) + PI).rem_euclid(2.0 * PI) - PI;
+        assert!(dphi.abs() < 2e-3, "ratio {ratio}: phase off by {dphi} rad");
     }
 }
 
@@ -392,6 +406,20 @@ fn bearing_model_matches_its_frequency_response() {
         assert!(
             (amp / expect - 1.0).abs() < 2e-3,
             "ratio {ratio}: {amp:e} vs frequency response {expect:e}"
+        );
+        // The pinion bearing force (k_b + iω c_b) Y_p at the mesh order, Y_p by Cramer's rule.
+        let mut num_p = dyn_m;
+        for i in 0..3 {
+            num_p[i][1] = rhs[i];
+        }
+        let y_p = det3(&num_p).div(det3(&dyn_m)).abs();
+        let bearing = y_p * kb.hypot(om * cb[1]);
+        let sp = r.spectra.as_ref().unwrap();
+        let bin = (f64::from(Z) / sp.mesh_force.order_step()).round() as usize;
+        let got = sp.bearing_force_pinion.as_ref().unwrap().amplitude(bin);
+        assert!(
+            (got / bearing - 1.0).abs() < 2e-3,
+            "ratio {ratio}: bearing force {got} vs {bearing} N"
         );
         // The mean DTE includes the bearings' static deflections: F/k + 2F/k_b.
         let mean = f / k + 2.0 * f / kb;

@@ -191,6 +191,12 @@ impl Excitation {
         self.pinion_teeth
     }
 
+    /// Gear teeth z_g = z_p R_bg/R_bp (both gears share the base pitch 2π R_b/z).
+    pub fn gear_teeth(&self) -> u32 {
+        (f64::from(self.pinion_teeth) * self.base_radius_gear / self.base_radius_pinion).round()
+            as u32
+    }
+
     /// Mean K_mesh over the samples (N/m).
     pub fn k_mean(&self) -> f64 {
         self.k_mesh.iter().sum::<f64>() / self.samples() as f64

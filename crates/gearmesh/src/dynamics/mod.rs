@@ -34,6 +34,7 @@ pub use integrator::{ContactState, State};
 pub use model::{Bearings, DynamicModel, System};
 pub use spec::{DynamicsConfig, DynamicsSpec};
 
+use crate::signatures::{self, Filtered, Indicators, OrderSpectrum, Signature, MAX_SIDEBAND};
 use integrator::Integrator;
 
 /// Most degrees of freedom of a model (torsional 1, with bearings 3).
@@ -44,6 +45,9 @@ pub const STEPS_PER_NATURAL_PERIOD: usize = 32;
 pub const MAX_SUBHARMONIC: usize = 4;
 /// Most samples a kept time history holds (longer records keep every k-th step).
 pub const MAX_HISTORY: usize = 1 << 18;
+/// Mesh harmonics the order spectra of a speed keep (up to MAP_MESH_HARMONICS z_p +
+/// [`MAX_SIDEBAND`] + 1 pinion orders): the run-up maps.
+pub const MAP_MESH_HARMONICS: u32 = 4;
 
 /// What can go wrong in a dynamic run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -115,6 +119,26 @@ pub struct History {
     pub force: Vec<f64>,
     /// Contact state.
     pub contact: Vec<ContactState>,
+    /// The DTE's residual signal (mesh harmonics and shaft orders 1, 2 removed; m).
+    pub dte_residual: Vec<f64>,
+    /// The DTE's difference signal (the residual without first-order sidebands; m).
+    pub dte_difference: Vec<f64>,
+}
+
+/// The order spectra of one speed's record (orders of the pinion speed; up to
+/// [`MAP_MESH_HARMONICS`] mesh harmonics and [`MAX_SIDEBAND`] sidebands beyond).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedSpectra {
+    /// The record: tooth numbers and pinion revolutions.
+    pub record: signatures::Record,
+    /// DTE (m): spectrum, sidebands and condition indicators.
+    pub dte: Signature,
+    /// Dynamic mesh force F_m (N).
+    pub mesh_force: OrderSpectrum,
+    /// Pinion bearing force along the LOA, k_b y_p + c_b ẏ_p (N); bearing model only.
+    pub bearing_force_pinion: Option<OrderSpectrum>,
+    /// Gear bearing force along the LOA (N); bearing model only.
+    pub bearing_force_gear: Option<OrderSpectrum>,
 }
 
 /// The steady response at one speed.
@@ -151,6 +175,11 @@ pub struct SpeedResult {
     pub time_step_s: f64,
     /// Contact-state changes located in the record.
     pub events: usize,
+    /// FM0, FM4, NA4 and sideband levels of the DTE record (RMS values in m).
+    pub dte_condition: Indicators,
+    /// The order spectra of the record.
+    #[serde(skip)]
+    pub spectra: Option<SpeedSpectra>,
     /// The recorded time history, when asked for.
     #[serde(skip)]
     pub history: Option<History>,
@@ -335,9 +364,45 @@ pub fn check_speeds(
         .collect()
 }
 
+/// The fixed quantities of one speed's integration.
+struct Run<'a> {
+    integ: Integrator<'a>,
+    /// Steps per excitation period.
+    n: usize,
+    /// Excitation period (rad) and time step (s).
+    period: f64,
+    h: f64,
+    /// F/k_mean (m) and the mesh mode ω_n (rad/s): the scales of the steady test.
+    scale: f64,
+    omega_n: f64,
+    speed_rpm: f64,
+}
+
+impl Run<'_> {
+    fn theta(&self, j: usize) -> f64 {
+        j as f64 / self.n as f64 * self.period
+    }
+
+    fn not_finite(&self) -> DynamicsError {
+        DynamicsError::NotFinite {
+            speed_rpm: self.speed_rpm,
+            time_step_s: self.h,
+        }
+    }
+
+    /// Whole excitation periods covering `revolutions` pinion revolutions.
+    fn periods(&self, revolutions: f64) -> usize {
+        (revolutions * 2.0 * PI / self.period - 1e-9)
+            .ceil()
+            .max(1.0) as usize
+    }
+}
+
 /// Simulates one speed from `initial` (the static solution when None) to its steady state and
-/// records whole periods covering `settings.revolutions`. Returns the result and the final state
-/// (at a period boundary, for a continuation).
+/// records whole periods covering `settings.revolutions`: its summary numbers, the order spectra
+/// of DTE, mesh force and bearing forces, and the condition indicators of the DTE
+/// ([`crate::signatures`]). Returns the result and the final state (at a period boundary, for
+/// a continuation).
 pub fn simulate(
     excitation: &Excitation,
     model: &DynamicModel,
@@ -348,7 +413,6 @@ pub fn simulate(
 ) -> Result<(SpeedResult, State), DynamicsError> {
     let omega = speed_rpm * PI / 30.0;
     let sys = system(excitation, model);
-    let integ = integrator_for(&sys, excitation, model, omega);
     let n = steps_per_period(excitation, model, settings, speed_rpm);
     if n > MAX_STEPS_PER_PERIOD {
         return Err(DynamicsError::TooSlow {
@@ -357,48 +421,76 @@ pub fn simulate(
         });
     }
     let period = excitation.period_angle();
-    let period_s = period / omega;
-    let h = period_s / n as f64;
-    let theta = |j: usize| j as f64 / n as f64 * period;
-    let f_static = excitation.force();
-    let scale = f_static / excitation.k_mean();
     let (freqs, mesh_mode) = sys.natural_frequencies(excitation.k_mean());
-    let omega_n = 2.0 * PI * freqs[mesh_mode];
-    let revs_to_periods = |r: f64| (r * 2.0 * PI / period - 1e-9).ceil().max(1.0) as usize;
-    let max_settle = revs_to_periods(settings.max_settling_revolutions).max(MAX_SUBHARMONIC + 1);
-    let not_finite = || DynamicsError::NotFinite {
+    let run = Run {
+        integ: integrator_for(&sys, excitation, model, omega),
+        n,
+        period,
+        h: period / omega / n as f64,
+        scale: excitation.force() / excitation.k_mean(),
+        omega_n: 2.0 * PI * freqs[mesh_mode],
         speed_rpm,
-        time_step_s: h,
     };
-
-    let mut state = match initial {
-        Some(s) => integ.consistent(s, 0.0),
+    let state = match initial {
+        Some(s) => run.integ.consistent(s, 0.0),
         None => static_state(excitation, model),
     };
-    // Settling: the Poincaré section at period starts.
+    let settled = settle(&run, settings, state)?;
+    // Record whole periods (a multiple of the response period).
+    let mut periods = run.periods(settings.revolutions);
+    if let Some(m) = settled.response_periods {
+        periods = periods.div_ceil(m) * m;
+    }
+    let (rec, state) = record(&run, settled.state, periods, keep_history)?;
+    let result = rec.result(&run, settled, periods, keep_history);
+    Ok((result, state))
+}
+
+/// The end of the settling: the state at a period start and the response's period.
+#[derive(Debug, Clone, Copy)]
+struct Settled {
+    state: State,
+    periods: usize,
+    response_periods: Option<usize>,
+}
+
+/// Integrates whole periods until the Poincaré section repeats (the steady state) or the cap.
+fn settle(run: &Run, settings: &Settings, mut state: State) -> Result<Settled, DynamicsError> {
+    let integ = &run.integ;
+    let max_settle = run
+        .periods(settings.max_settling_revolutions)
+        .max(MAX_SUBHARMONIC + 1);
+    let tol = settings.steady_tolerance * run.scale;
     let mut section: Vec<State> = vec![state];
     let mut response_periods = None;
     let mut candidate: Option<(usize, usize)> = None;
     let mut one_period_change: Vec<f64> = Vec::new();
     let mut settled = 0;
+    let dof = integ.system.n;
     while settled < max_settle {
-        for j in 0..n {
-            state = integ.advance(&state, theta(j), theta(j + 1), h).0;
+        for j in 0..run.n {
+            state = integ
+                .advance(&state, run.theta(j), run.theta(j + 1), run.h)
+                .0;
         }
         // Wrap the angle: the next period starts again at θ = 0 with the same excitation.
         state = integ.consistent(state, 0.0);
         if !state.q.iter().chain(&state.v).all(|x| x.is_finite()) {
-            return Err(not_finite());
+            return Err(run.not_finite());
         }
         settled += 1;
-        let close = |a: &State, b: &State| {
-            (0..sys.n).all(|i| {
-                (a.q[i] - b.q[i]).abs() <= settings.steady_tolerance * scale
-                    && (a.v[i] - b.v[i]).abs() / omega_n <= settings.steady_tolerance * scale
-            })
+        let change = |a: &State, b: &State| {
+            (0..dof)
+                .map(|i| {
+                    (a.q[i] - b.q[i])
+                        .abs()
+                        .max((a.v[i] - b.v[i]).abs() / run.omega_n)
+                })
+                .fold(0.0, f64::max)
         };
         let found = (1..=MAX_SUBHARMONIC.min(section.len()))
-            .find(|&m| close(&state, &section[section.len() - m]));
+            .find(|&m| change(&state, &section[section.len() - m]) <= tol);
+        let d1 = change(&state, &section[section.len() - 1]);
         section.push(state);
         if section.len() > MAX_SUBHARMONIC + 1 {
             section.remove(0);
@@ -407,14 +499,6 @@ pub fn simulate(
         // row with the one-period change d1 not decaying (d1 now ≥ 0.999 of d1 2m periods ago):
         // a transient ringing at half the mesh frequency (a Floquet multiplier near −1, close to
         // the parametric resonance f_m = 2 f_n) passes the m = 2 test long before it has gone.
-        let d1 = (0..sys.n)
-            .map(|i| {
-                let prev = &section[section.len() - 2];
-                (state.q[i] - prev.q[i])
-                    .abs()
-                    .max((state.v[i] - prev.v[i]).abs() / omega_n)
-            })
-            .fold(0.0, f64::max);
         one_period_change.push(d1);
         let decaying = |m: usize| {
             let k = one_period_change.len();
@@ -438,88 +522,188 @@ pub fn simulate(
             None => candidate = None,
         }
     }
-    // Record whole periods (a multiple of the response period).
-    let mut periods = revs_to_periods(settings.revolutions);
-    if let Some(m) = response_periods {
-        periods = periods.div_ceil(m) * m;
-    }
-    let total = periods * n;
-    let stride = if keep_history {
-        total.div_ceil(MAX_HISTORY).max(1)
-    } else {
-        usize::MAX
+    Ok(Settled {
+        state,
+        periods: settled,
+        response_periods,
+    })
+}
+
+/// The smallest divisor of `total` at or above `total / MAX_HISTORY`: kept samples spread
+/// uniformly over the whole record (so its Fourier bins are exact orders).
+fn record_stride(total: usize) -> usize {
+    let lo = total.div_ceil(MAX_HISTORY).max(1);
+    (lo..=total)
+        .find(|s| total.is_multiple_of(*s))
+        .unwrap_or(lo)
+}
+
+/// What the recorded periods gave: running extremes and sums, and the kept samples.
+#[derive(Debug, Default)]
+struct Recorded {
+    f_max: f64,
+    f_min: f64,
+    x_min: f64,
+    x_max: f64,
+    x0: f64,
+    x_sum: f64,
+    x_sq: f64,
+    lost: usize,
+    back: usize,
+    events: usize,
+    total: usize,
+    hist: History,
+    bearing_pinion: Vec<f64>,
+    bearing_gear: Vec<f64>,
+}
+
+/// Integrates `periods` recorded periods from the steady `state`, keeping every stride-th step.
+fn record(
+    run: &Run,
+    mut state: State,
+    periods: usize,
+    keep_history: bool,
+) -> Result<(Recorded, State), DynamicsError> {
+    let integ = &run.integ;
+    let sys = integ.system;
+    let excitation = integ.excitation;
+    let total = periods * run.n;
+    let stride = record_stride(total);
+    let mut r = Recorded {
+        f_max: f64::NEG_INFINITY,
+        f_min: f64::INFINITY,
+        x_min: f64::INFINITY,
+        x_max: f64::NEG_INFINITY,
+        x0: state.q[0],
+        total,
+        hist: History {
+            stride,
+            ..History::default()
+        },
+        ..Recorded::default()
     };
-    let mut hist = History {
-        stride: stride.min(total),
-        ..History::default()
-    };
-    let (mut f_max, mut f_min) = (f64::NEG_INFINITY, f64::INFINITY);
-    let (mut x_min, mut x_max, mut x_sum, mut x_sq) = (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0);
-    let (mut lost, mut back, mut events) = (0usize, 0usize, 0usize);
-    let x0 = state.q[0];
     for i in 0..total {
-        let j = i % n;
+        let j = i % run.n;
         if i > 0 && j == 0 {
             state = integ.consistent(state, 0.0);
         }
-        let (next, ev) = integ.advance(&state, theta(j), theta(j + 1), h);
+        let (next, ev) = integ.advance(&state, run.theta(j), run.theta(j + 1), run.h);
         state = next;
-        events += ev;
-        let th = theta(j + 1);
+        r.events += ev;
+        let th = run.theta(j + 1);
         let force = integ.mesh_force(&state, th);
         let x = state.q[0];
         if !(x.is_finite() && force.is_finite()) {
-            return Err(not_finite());
+            return Err(run.not_finite());
         }
-        f_max = f_max.max(force);
-        f_min = f_min.min(force);
-        x_min = x_min.min(x);
-        x_max = x_max.max(x);
-        x_sum += x - x0;
-        x_sq += (x - x0) * (x - x0);
-        match state.contact {
-            ContactState::Drive => {}
-            ContactState::Separated => lost += 1,
-            ContactState::Back => {
-                lost += 1;
-                back += 1;
+        r.step(x, force, state.contact);
+        if (i + 1) % stride == 0 {
+            let k = (i + 1) as f64;
+            let h = &mut r.hist;
+            h.dte.push(x);
+            h.force.push(force);
+            if sys.n == 3 {
+                let bearing = |d: usize| sys.k_b[d] * state.q[d] + sys.c_b[d] * state.v[d];
+                r.bearing_pinion.push(bearing(1));
+                r.bearing_gear.push(bearing(2));
+            }
+            if keep_history {
+                h.time_s.push(k * run.h);
+                h.theta_rad.push(k / run.n as f64 * run.period);
+                h.dte_velocity.push(state.v[0]);
+                let p = excitation.at(th);
+                h.quasi_static.push(p.e + excitation.force() / p.k);
+                h.contact.push(state.contact);
             }
         }
-        if keep_history && (i + 1) % stride == 0 {
-            let k = (i + 1) as f64;
-            hist.time_s.push(k * h);
-            hist.theta_rad.push(k / n as f64 * period);
-            hist.dte.push(x);
-            hist.dte_velocity.push(state.v[0]);
-            let p = excitation.at(th);
-            hist.quasi_static.push(p.e + f_static / p.k);
-            hist.force.push(force);
-            hist.contact.push(state.contact);
+    }
+    Ok((r, integ.consistent(state, 0.0)))
+}
+
+impl Recorded {
+    fn step(&mut self, x: f64, force: f64, contact: ContactState) {
+        self.f_max = self.f_max.max(force);
+        self.f_min = self.f_min.min(force);
+        self.x_min = self.x_min.min(x);
+        self.x_max = self.x_max.max(x);
+        self.x_sum += x - self.x0;
+        self.x_sq += (x - self.x0) * (x - self.x0);
+        match contact {
+            ContactState::Drive => {}
+            ContactState::Separated => self.lost += 1,
+            ContactState::Back => {
+                self.lost += 1;
+                self.back += 1;
+            }
         }
     }
-    let state = integ.consistent(state, 0.0);
-    let m = total as f64;
-    let mean_shift = x_sum / m;
-    let var = (x_sq / m - mean_shift * mean_shift).max(0.0);
-    let result = SpeedResult {
-        speed_rpm,
-        mesh_frequency_hz: f64::from(excitation.pinion_teeth()) * speed_rpm / 60.0,
-        dynamic_factor: f_max / f_static,
-        force_min_n: f_min,
-        dte_mean_um: (x0 + mean_shift) * 1e6,
-        dte_pp_um: (x_max - x_min) * 1e6,
-        dte_rms_um: var.sqrt() * 1e6,
-        contact_loss_fraction: lost as f64 / m,
-        back_side_fraction: back as f64 / m,
-        steady: response_periods.is_some(),
-        response_periods,
-        settling_periods: settled,
-        recorded_periods: periods,
-        time_step_s: h,
-        events,
-        history: keep_history.then_some(hist),
-    };
-    Ok((result, state))
+
+    /// The spectra and signatures of the kept samples over `periods` excitation periods.
+    fn spectra(&self, run: &Run, periods: usize) -> SpeedSpectra {
+        let ex = run.integ.excitation;
+        let record = crate::signatures::Record {
+            pinion_teeth: ex.pinion_teeth(),
+            gear_teeth: ex.gear_teeth(),
+            revolutions: periods as f64 * run.period / (2.0 * PI),
+        };
+        let offset = self.hist.stride as f64 / run.n as f64 * run.period;
+        let max_order =
+            f64::from(MAP_MESH_HARMONICS * ex.pinion_teeth()) + f64::from(MAX_SIDEBAND) + 1.0;
+        let spectrum = |x: &[f64]| {
+            (!x.is_empty())
+                .then(|| OrderSpectrum::new(x, record.revolutions, offset).truncated(max_order))
+        };
+        let mut dte = Signature::new(&self.hist.dte, &record, offset);
+        dte.spectrum = dte.spectrum.truncated(max_order);
+        SpeedSpectra {
+            record,
+            mesh_force: spectrum(&self.hist.force).unwrap_or(dte.spectrum.clone()),
+            bearing_force_pinion: spectrum(&self.bearing_pinion),
+            bearing_force_gear: spectrum(&self.bearing_gear),
+            dte,
+        }
+    }
+
+    fn result(
+        mut self,
+        run: &Run,
+        settled: Settled,
+        periods: usize,
+        keep_history: bool,
+    ) -> SpeedResult {
+        let ex = run.integ.excitation;
+        let spectra = self.spectra(run, periods);
+        let m = self.total as f64;
+        let mean_shift = self.x_sum / m;
+        let var = (self.x_sq / m - mean_shift * mean_shift).max(0.0);
+        let history = keep_history.then(|| {
+            let mut h = std::mem::take(&mut self.hist);
+            let record = &spectra.record;
+            h.dte_residual = signatures::filtered(&h.dte, record, Filtered::Residual);
+            h.dte_difference = signatures::filtered(&h.dte, record, Filtered::Difference);
+            h
+        });
+        SpeedResult {
+            speed_rpm: run.speed_rpm,
+            mesh_frequency_hz: f64::from(ex.pinion_teeth()) * run.speed_rpm / 60.0,
+            dynamic_factor: self.f_max / ex.force(),
+            force_min_n: self.f_min,
+            dte_mean_um: (self.x0 + mean_shift) * 1e6,
+            dte_pp_um: (self.x_max - self.x_min) * 1e6,
+            dte_rms_um: var.sqrt() * 1e6,
+            contact_loss_fraction: self.lost as f64 / m,
+            back_side_fraction: self.back as f64 / m,
+            steady: settled.response_periods.is_some(),
+            response_periods: settled.response_periods,
+            settling_periods: settled.periods,
+            recorded_periods: periods,
+            time_step_s: run.h,
+            events: self.events,
+            dte_condition: spectra.dte.indicators,
+            spectra: Some(spectra),
+            history,
+        }
+    }
 }
 
 /// How a speed list starts each speed.
