@@ -148,15 +148,16 @@ fn solve_speeds(
     let mut state: Option<dynamics::State> = None;
     for (c, speeds) in cfg.speeds_rpm.chunks(SPEEDS_PER_CHUNK).enumerate() {
         let base = c * SPEEDS_PER_CHUNK;
-        let keep = cfg
-            .history_index
-            .checked_sub(base)
-            .filter(|&i| i < speeds.len());
+        let keep: Vec<usize> = cfg
+            .history_indices
+            .iter()
+            .filter_map(|&i| i.checked_sub(base).filter(|&j| j < speeds.len()))
+            .collect();
         let part = py.detach(|| -> BindResult<Vec<dynamics::SpeedResult>> {
             let internal = |e: dynamics::DynamicsError| BindError::Internal(e.to_string());
             match cfg.start {
                 Start::Static => {
-                    dynamics::sweep(ex, &cfg.model, &cfg.settings, speeds, Start::Static, keep)
+                    dynamics::sweep(ex, &cfg.model, &cfg.settings, speeds, Start::Static, &keep)
                         .map_err(internal)
                 }
                 Start::Continuation => {
@@ -168,7 +169,7 @@ fn solve_speeds(
                             &cfg.settings,
                             s,
                             state,
-                            keep == Some(i),
+                            keep.contains(&i),
                         )
                         .map_err(internal)?;
                         out.push(r);

@@ -14,6 +14,8 @@ use gearmesh::dynamics::{
 use crate::config::Variant;
 use crate::export::num;
 use crate::output_dir::Folder;
+use crate::signatures_out::{indicators_json, SidebandSet, SidebandTable, SpectraTable, SpeedPair};
+use crate::table::{write_all, TableFormat};
 use crate::Failure;
 
 /// Everything a dynamic run produced.
@@ -27,6 +29,8 @@ pub struct DynamicsRun {
     pub iso: IsoDynamic,
     /// One result per speed, in the order given.
     pub results: Vec<SpeedResult>,
+    /// With faults: the healthy twin's result at every speed (no histories).
+    pub healthy: Option<Vec<SpeedResult>>,
     /// Warnings to print (speeds that did not reach the steady state).
     pub warnings: Vec<String>,
 }
@@ -35,6 +39,14 @@ impl DynamicsRun {
     /// The speed whose time history was kept.
     pub fn history_result(&self) -> &SpeedResult {
         &self.results[self.config.history_index]
+    }
+
+    /// Every speed beside its healthy twin's.
+    pub fn pairs(&self) -> impl Iterator<Item = SpeedPair<'_>> {
+        self.results.iter().enumerate().map(|(i, run)| SpeedPair {
+            run,
+            healthy: self.healthy.as_ref().and_then(|h| h.get(i)),
+        })
     }
 }
 
@@ -145,84 +157,167 @@ pub fn steady_warnings(config: &DynamicsConfig, results: &[SpeedResult]) -> Vec<
         .collect()
 }
 
-/// Solves the dynamic model of `a` ([`prepare`]) at every speed of `spec`.
+/// Solves the dynamic model of `a` ([`prepare`]) at every speed of `spec`; with `healthy`
+/// (the excitation of the faults' healthy twin) the twin at the same speeds too.
 pub fn solve(
     a: &gearmesh::Analysis,
     spec: &DynamicsSpec,
     excitation: ExcitationSamples,
+    healthy: Option<ExcitationSamples>,
 ) -> Result<DynamicsRun, Failure> {
     let p = prepare(a, spec.resolve(a)?, excitation)?;
     let c = &p.config;
-    let results = dynamics::sweep(
-        &p.excitation,
-        &c.model,
-        &c.settings,
-        &c.speeds_rpm,
-        c.start,
-        Some(c.history_index),
-    )
-    .map_err(anyhow::Error::from)?;
+    let sweep = |ex: &Excitation, keep: &[usize]| {
+        dynamics::sweep(ex, &c.model, &c.settings, &c.speeds_rpm, c.start, keep)
+            .map_err(anyhow::Error::from)
+    };
+    let results = sweep(&p.excitation, &c.history_indices)?;
+    let healthy = match healthy {
+        Some(h) => Some(sweep(&h.excitation(a).map_err(anyhow::Error::from)?, &[])?),
+        None => None,
+    };
     let warnings = steady_warnings(c, &results);
     Ok(DynamicsRun {
         config: p.config,
         modal: p.modal,
         iso: p.iso,
         results,
+        healthy,
         warnings,
     })
 }
 
-/// Runs the dynamic model of `variant` on the excitation of its run and writes its files into
-/// `staging`.
+/// Runs the dynamic model of `variant` on the excitation of its run (and its healthy twin's)
+/// and writes its files into `staging`: `dynamics.csv`, `dynamics_sweep.csv` for a list,
+/// `dynamics_histories.csv` when asked, the spectra and sideband tables in `format`.
 pub fn run(
     variant: &Variant,
     spec: &DynamicsSpec,
     excitation: ExcitationSamples,
+    healthy: Option<ExcitationSamples>,
     staging: &Folder,
+    format: TableFormat,
 ) -> Result<DynamicsRun, Failure> {
-    let out = solve(&variant.analysis, spec, excitation)?;
+    let out = solve(&variant.analysis, spec, excitation, healthy)?;
     write_history(staging.create("dynamics.csv")?, out.history_result())
         .context("writing dynamics.csv")?;
+    if out.config.histories_asked {
+        write_histories(staging.create("dynamics_histories.csv")?, &out)
+            .context("writing dynamics_histories.csv")?;
+    }
     if out.config.is_sweep {
         write_sweep(staging.create("dynamics_sweep.csv")?, &out)
             .context("writing dynamics_sweep.csv")?;
     }
+    write_signatures(staging, format, &out)?;
     add_to_summary(staging, &out).context("writing summary.json")?;
     Ok(out)
 }
 
+/// `dynamics_spectra` and `dynamics_sidebands` (CSV or Parquet).
+fn write_signatures(
+    staging: &Folder,
+    format: TableFormat,
+    out: &DynamicsRun,
+) -> anyhow::Result<()> {
+    let healthy = out.healthy.is_some();
+    let name = |stem: &str| format!("{stem}.{}", format.extension());
+    let spectra = SpectraTable {
+        bearings: out.config.model.bearings.is_some(),
+        healthy,
+    };
+    let pairs: Vec<SpeedPair> = out.pairs().collect();
+    let file = name("dynamics_spectra");
+    write_all(staging.create(&file)?, format, spectra, &pairs)
+        .with_context(|| format!("writing {file}"))?;
+    let sets: Vec<SidebandSet> = pairs
+        .iter()
+        .filter_map(|p| {
+            Some(SidebandSet {
+                speed_rpm: Some(p.run.speed_rpm),
+                run: &p.run.spectra.as_ref()?.dte,
+                healthy: p.healthy.and_then(|h| h.spectra.as_ref()).map(|s| &s.dte),
+            })
+        })
+        .collect();
+    let file = name("dynamics_sidebands");
+    let table = SidebandTable {
+        dynamic: true,
+        healthy,
+    };
+    write_all(staging.create(&file)?, format, table, &sets)
+        .with_context(|| format!("writing {file}"))?;
+    Ok(())
+}
+
 /// Columns of `dynamics.csv`.
-pub const HISTORY_COLUMNS: [&str; 6] = [
+pub const HISTORY_COLUMNS: [&str; 8] = [
     "time_s",
     "angle_deg",
     "dte_um",
     "lste_um",
     "mesh_force_n",
     "contact",
+    "dte_residual_um",
+    "dte_difference_um",
 ];
 
 /// Writes `dynamics.csv`: the recorded steady response at one speed, one row per kept step.
 pub fn write_history<W: Write>(w: W, r: &SpeedResult) -> anyhow::Result<()> {
     let mut csv = csv::Writer::from_writer(w);
     csv.write_record(HISTORY_COLUMNS)?;
-    if let Some(h) = &r.history {
-        for i in 0..h.time_s.len() {
-            csv.write_record([
-                num(h.time_s[i]),
-                num(h.theta_rad[i].to_degrees()),
-                num(h.dte[i] * 1e6),
-                num(h.quasi_static[i] * 1e6),
-                num(h.force[i]),
-                h.contact[i].name().to_string(),
-            ])?;
-        }
+    history_rows(&mut csv, r, None)?;
+    csv.flush()?;
+    Ok(())
+}
+
+/// Writes `dynamics_histories.csv`: `speed_rpm` and the columns of `dynamics.csv`, for every
+/// speed whose history was kept (`dynamics.history_speeds_rpm` and the spectrum speed).
+pub fn write_histories<W: Write>(w: W, run: &DynamicsRun) -> anyhow::Result<()> {
+    let mut csv = csv::Writer::from_writer(w);
+    let mut header = vec!["speed_rpm"];
+    header.extend(HISTORY_COLUMNS);
+    csv.write_record(header)?;
+    for &i in &run.config.history_indices {
+        let r = &run.results[i];
+        history_rows(&mut csv, r, Some(r.speed_rpm))?;
     }
     csv.flush()?;
     Ok(())
 }
 
-/// Columns of `dynamics_sweep.csv`.
-pub const SWEEP_COLUMNS: [&str; 12] = [
+fn history_rows<W: Write>(
+    csv: &mut csv::Writer<W>,
+    r: &SpeedResult,
+    speed: Option<f64>,
+) -> anyhow::Result<()> {
+    let Some(h) = &r.history else {
+        return Ok(());
+    };
+    for i in 0..h.time_s.len() {
+        let mut rec: Vec<String> = speed.map(num).into_iter().collect();
+        rec.extend([
+            num(h.time_s[i]),
+            num(h.theta_rad[i].to_degrees()),
+            num(h.dte[i] * 1e6),
+            num(h.quasi_static[i] * 1e6),
+            num(h.force[i]),
+            h.contact[i].name().to_string(),
+            h.dte_residual
+                .get(i)
+                .map_or(String::new(), |x| num(x * 1e6)),
+            h.dte_difference
+                .get(i)
+                .map_or(String::new(), |x| num(x * 1e6)),
+        ]);
+        csv.write_record(rec)?;
+    }
+    Ok(())
+}
+
+/// Columns of `dynamics_sweep.csv` (the condition indicators of the DTE after the response;
+/// with faults the `_healthy` twin's after them).
+pub const SWEEP_COLUMNS: [&str; 19] = [
     "speed_rpm",
     "mesh_frequency_hz",
     "dynamic_factor",
@@ -235,14 +330,39 @@ pub const SWEEP_COLUMNS: [&str; 12] = [
     "force_min_n",
     "steady",
     "response_periods",
+    "fm0",
+    "fm4",
+    "na4",
+    "dte_residual_rms_um",
+    "dte_difference_rms_um",
+    "sideband_level_pinion",
+    "sideband_level_gear",
 ];
+
+/// The healthy twin's columns of `dynamics_sweep.csv`.
+pub const SWEEP_HEALTHY_COLUMNS: [&str; 5] = [
+    "fm4_healthy",
+    "na4_healthy",
+    "dte_residual_rms_healthy_um",
+    "sideband_level_pinion_healthy",
+    "sideband_level_gear_healthy",
+];
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), num)
+}
 
 /// Writes `dynamics_sweep.csv`: one row per speed.
 pub fn write_sweep<W: Write>(w: W, run: &DynamicsRun) -> anyhow::Result<()> {
     let mut csv = csv::Writer::from_writer(w);
-    csv.write_record(SWEEP_COLUMNS)?;
-    for r in &run.results {
-        csv.write_record([
+    let mut header: Vec<&str> = SWEEP_COLUMNS.into();
+    if run.healthy.is_some() {
+        header.extend(SWEEP_HEALTHY_COLUMNS);
+    }
+    csv.write_record(header)?;
+    for p in run.pairs() {
+        let (r, c) = (p.run, &p.run.dte_condition);
+        let mut rec = vec![
             num(r.speed_rpm),
             num(r.mesh_frequency_hz),
             num(r.dynamic_factor),
@@ -255,7 +375,24 @@ pub fn write_sweep<W: Write>(w: W, run: &DynamicsRun) -> anyhow::Result<()> {
             num(r.force_min_n),
             r.steady.to_string(),
             r.response_periods.map_or(String::new(), |m| m.to_string()),
-        ])?;
+            opt(c.fm0),
+            opt(c.fm4),
+            opt(c.na4),
+            num(c.residual_rms * 1e6),
+            num(c.difference_rms * 1e6),
+            opt(c.sideband_level_pinion),
+            opt(c.sideband_level_gear),
+        ];
+        if let Some(h) = p.healthy.map(|h| &h.dte_condition) {
+            rec.extend([
+                opt(h.fm4),
+                opt(h.na4),
+                num(h.residual_rms * 1e6),
+                opt(h.sideband_level_pinion),
+                opt(h.sideband_level_gear),
+            ]);
+        }
+        csv.write_record(rec)?;
     }
     csv.flush()?;
     Ok(())
@@ -271,10 +408,16 @@ pub fn summary_json(run: &DynamicsRun) -> serde_json::Value {
             let mut v = serde_json::to_value(r).unwrap_or_default();
             if let Some(o) = v.as_object_mut() {
                 o.insert("iso_kv".into(), serde_json::json!(run.iso.kv(r.speed_rpm)));
+                o.insert("dte_condition".into(), indicators_json(&r.dte_condition));
             }
             v
         })
         .collect();
+    let healthy: Option<Vec<serde_json::Value>> = run.healthy.as_ref().map(|h| {
+        h.iter()
+            .map(|r| serde_json::json!({"speed_rpm": r.speed_rpm, "dte_rms_um": r.dte_rms_um, "dynamic_factor": r.dynamic_factor, "dte_condition": indicators_json(&r.dte_condition)}))
+            .collect()
+    });
     let peak = run
         .results
         .iter()
@@ -305,6 +448,8 @@ pub fn summary_json(run: &DynamicsRun) -> serde_json::Value {
         },
         "largest_dynamic_factor": peak.map(|r| serde_json::json!({"speed_rpm": r.speed_rpm, "dynamic_factor": r.dynamic_factor, "iso_kv": run.iso.kv(r.speed_rpm)})),
         "history_speed_rpm": run.history_result().speed_rpm,
+        "history_speeds_rpm": c.history_indices.iter().map(|&i| run.results[i].speed_rpm).collect::<Vec<f64>>(),
+        "healthy_twin": healthy,
         "speeds": speeds,
         "warnings": run.warnings,
     })
@@ -314,10 +459,7 @@ pub fn summary_json(run: &DynamicsRun) -> serde_json::Value {
 pub const DYNAMICS_NOT_STEADY: &str = "dynamics_not_steady";
 
 fn add_to_summary(staging: &Folder, run: &DynamicsRun) -> anyhow::Result<()> {
-    let path = staging.path("summary.json");
-    let text = std::fs::read_to_string(&path)?;
-    let mut doc: serde_json::Value = serde_json::from_str(&text)?;
-    if let Some(o) = doc.as_object_mut() {
+    crate::export::amend_summary(staging, |o| {
         o.insert("dynamics".into(), summary_json(run));
         // Every warning of the run in the one list of summary.json, with its code.
         if let Some(list) = o.get_mut("warnings").and_then(|w| w.as_array_mut()) {
@@ -327,13 +469,7 @@ fn add_to_summary(staging: &Folder, run: &DynamicsRun) -> anyhow::Result<()> {
                     .map(|m| serde_json::json!({ "code": DYNAMICS_NOT_STEADY, "message": m })),
             );
         }
-    }
-    // The staging folder and its summary.json are this run's own (files are created exclusively).
-    std::fs::remove_file(&path)?;
-    let mut w = staging.create("summary.json")?;
-    serde_json::to_writer_pretty(&mut w, &doc)?;
-    w.flush()?;
-    Ok(())
+    })
 }
 
 /// One line for the terminal.

@@ -16,10 +16,11 @@ use crate::plots::{
 };
 
 /// Figure files (without extension) of a speed list.
-pub const SWEEP_FIGURES: [&str; 3] = [
+pub const SWEEP_FIGURES: [&str; 4] = [
     "fig_f_dynamic_factor",
     "fig_g_dte_over_speed",
     "fig_h_dte_spectrum",
+    "fig_l_campbell",
 ];
 /// Figure files (without extension) of a single speed.
 pub const SINGLE_FIGURES: [&str; 2] = ["fig_f_dte_history", "fig_h_dte_spectrum"];
@@ -50,6 +51,15 @@ pub fn render(dir: &Path, run: &DynamicsRun, settings: &str) -> Result<Vec<Strin
                 run,
                 settings,
                 which: 1,
+            },
+        )?);
+        files.extend(save(
+            dir,
+            SWEEP_FIGURES[3],
+            &Fig {
+                run,
+                settings,
+                which: 4,
             },
         )?);
     } else {
@@ -120,6 +130,10 @@ impl Figure for Fig<'_> {
                 );
                 let body = page(root, &title, &set)?;
                 history(&body, self.run)
+            }
+            4 => {
+                let body = page(root, "(l) Run-up map: DTE order spectrum over speed", &set)?;
+                campbell(&body, self.run)
             }
             _ => {
                 let r = self.run.history_result();
@@ -449,6 +463,168 @@ where
             )))
             .map_err(err)?;
         k += 1;
+    }
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    frame(&mut chart, x, y)
+}
+
+/// Lowest level of the run-up map's colour scale (dB re the largest amplitude).
+pub const MAP_FLOOR_DB: f64 = -60.0;
+/// Most order rows drawn in the map (each the largest amplitude of the bins it covers).
+const MAP_ROWS: usize = 400;
+
+/// A colour for `t` in [0, 1] (dark blue → green → yellow, a perceptually ordered ramp).
+fn ramp(t: f64) -> RGBColor {
+    const STOPS: [(f64, [f64; 3]); 5] = [
+        (0.0, [68.0, 1.0, 84.0]),
+        (0.25, [59.0, 82.0, 139.0]),
+        (0.5, [33.0, 145.0, 140.0]),
+        (0.75, [94.0, 201.0, 98.0]),
+        (1.0, [253.0, 231.0, 37.0]),
+    ];
+    let t = t.clamp(0.0, 1.0);
+    let i = STOPS.iter().rposition(|s| s.0 <= t).unwrap_or(0).min(3);
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let u = (t - a.0) / (b.0 - a.0);
+    let c = |k: usize| (a.1[k] + u * (b.1[k] - a.1[k])).round() as u8;
+    RGBColor(c(0), c(1), c(2))
+}
+
+/// Speed cells of the map: each speed's band from the midpoints to its neighbours.
+fn speed_cells(speeds: &[f64]) -> Vec<(f64, f64)> {
+    let mut s: Vec<f64> = speeds.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    let mid = |i: usize| 0.5 * (s[i] + s[i + 1]);
+    (0..n)
+        .map(|i| {
+            let lo = if i > 0 {
+                mid(i - 1)
+            } else if n > 1 {
+                1.5 * s[0] - 0.5 * s[1]
+            } else {
+                s[0] - 1.0
+            };
+            let hi = if i + 1 < n { mid(i) } else { 2.0 * s[i] - lo };
+            (lo.max(0.0), hi.max(lo + 1e-9))
+        })
+        .collect()
+}
+
+/// (l) the run-up map: pinion order against speed, the DTE amplitude in dB re its largest,
+/// the mesh orders and the natural frequencies (order = 60 f_i / n) overlaid.
+fn campbell<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, run: &DynamicsRun) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let mut res: Vec<&gearmesh::dynamics::SpeedResult> =
+        run.results.iter().filter(|r| r.spectra.is_some()).collect();
+    res.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
+    let Some(first) = res.first().and_then(|r| r.spectra.as_ref()) else {
+        return Ok(());
+    };
+    let zp = f64::from(first.record.pinion_teeth);
+    let top = first
+        .dte
+        .spectrum
+        .order(first.dte.spectrum.len().saturating_sub(1));
+    let peak = res
+        .iter()
+        .filter_map(|r| r.spectra.as_ref())
+        .flat_map(|s| (1..s.dte.spectrum.len()).map(|h| s.dte.spectrum.amplitude(h)))
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let cells = speed_cells(&res.iter().map(|r| r.speed_rpm).collect::<Vec<_>>());
+    let x = (cells[0].0, cells[cells.len() - 1].1);
+    let y = (0.0, top * 1.45);
+    let mut chart = axes(
+        area,
+        x,
+        y,
+        "pinion speed (rpm)",
+        "order of the pinion speed",
+        2,
+    )?;
+    let rows = MAP_ROWS.min(first.dte.spectrum.len().max(1));
+    let dy = top / rows as f64;
+    for (r, &(x0, x1)) in res.iter().zip(&cells) {
+        let Some(s) = &r.spectra else { continue };
+        let sp = &s.dte.spectrum;
+        let mut level = vec![0.0_f64; rows];
+        for h in 1..sp.len() {
+            let row = ((sp.order(h) / dy).floor() as usize).min(rows - 1);
+            level[row] = level[row].max(sp.amplitude(h));
+        }
+        chart
+            .draw_series(
+                level
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, a)| **a > 0.0)
+                    .map(|(k, &a)| {
+                        let db = (20.0 * (a / peak).log10()).max(MAP_FLOOR_DB);
+                        let c = ramp(1.0 - db / MAP_FLOOR_DB);
+                        Rectangle::new([(x0, k as f64 * dy), (x1, (k + 1) as f64 * dy)], c.filled())
+                    }),
+            )
+            .map_err(err)?;
+    }
+    // Mesh orders.
+    let mesh = line_style(WHITE, 1);
+    let mut m = 1.0;
+    while m * zp <= top {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(x.0, m * zp), (x.1, m * zp)],
+                pu(6),
+                pu(6),
+                mesh,
+            ))
+            .map_err(err)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("{m:.0} f_m"),
+                (x.0 + 0.01 * (x.1 - x.0), m * zp + 0.01 * top),
+                (FAMILY, pf(18.0)).into_font().color(&WHITE),
+            )))
+            .map_err(err)?;
+        m += 1.0;
+    }
+    // Natural frequencies: order 60 f_i / n.
+    let nat = line_style(RES, 2);
+    for (i, f) in run.modal.natural_frequencies_hz.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = (0..=200)
+            .map(|k| x.0.max(1e-9) + (x.1 - x.0.max(1e-9)) * k as f64 / 200.0)
+            .map(|n| (n, 60.0 * f / n))
+            .filter(|p| p.1 <= y.1)
+            .collect();
+        let series = chart.draw_series(LineSeries::new(pts, nat)).map_err(err)?;
+        if i == 0 {
+            series
+                .label("natural frequencies (order = 60 f_i / n)")
+                .legend(move |(x, y)| PathElement::new([(x - px(8), y), (x + px(28), y)], nat));
+        }
+    }
+    for db in [0.0, -20.0, -40.0, MAP_FLOOR_DB] {
+        let c = ramp(1.0 - db / MAP_FLOOR_DB);
+        let text = if db == 0.0 {
+            format!("0 dB = {:.3} µm", peak * 1e6)
+        } else {
+            format!("{db:.0} dB")
+        };
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(x.0, y.0), (x.0, y.0)],
+                c.filled(),
+            )))
+            .map_err(err)?
+            .label(text)
+            .legend(move |(x, y)| {
+                Rectangle::new(
+                    [(x - px(8), y - px(8)), (x + px(20), y + px(8))],
+                    c.filled(),
+                )
+            });
     }
     legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     frame(&mut chart, x, y)

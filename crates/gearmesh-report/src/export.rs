@@ -774,3 +774,22 @@ impl<W: Write> JsonResult<W> {
         self.w.flush()
     }
 }
+
+/// Rewrites the staging folder's `summary.json` with `edit` applied to its top-level object
+/// (the staging folder and its summary are this run's own: files are created exclusively).
+pub fn amend_summary(
+    staging: &crate::output_dir::Folder,
+    edit: impl FnOnce(&mut serde_json::Map<String, serde_json::Value>),
+) -> anyhow::Result<()> {
+    let path = staging.path("summary.json");
+    let text = std::fs::read_to_string(&path)?;
+    let mut doc: serde_json::Value = serde_json::from_str(&text)?;
+    if let Some(o) = doc.as_object_mut() {
+        edit(o);
+    }
+    std::fs::remove_file(&path)?;
+    let mut w = staging.create("summary.json")?;
+    serde_json::to_writer_pretty(&mut w, &doc)?;
+    std::io::Write::flush(&mut w)?;
+    Ok(())
+}

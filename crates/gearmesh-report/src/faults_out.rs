@@ -8,6 +8,7 @@ use anyhow::Context;
 use gearmesh::{Analysis, Side, SweepPoint};
 
 use crate::config::Variant;
+use crate::dynamics_out::ExcitationSamples;
 use crate::runner::{self, VariantResult, MAX_TRACE_POINTS};
 use crate::table::{Chunk, Column, Columns, Rows};
 
@@ -60,6 +61,10 @@ pub struct FaultComparison {
     pub in_mesh: Vec<bool>,
     /// The faults, for the legend (`pinion tooth 3: crack 0.5 mm at 45°`).
     pub label: String,
+    /// The twin's excitation for its dynamics, when the run has `[dynamics]`.
+    pub healthy_excitation: Option<ExcitationSamples>,
+    /// The twin's LSTE at every position (m), when the run keeps its signature.
+    pub healthy_lste: Option<Vec<f64>>,
 }
 
 /// Relative drop of K_mesh and rise of LSTE against the healthy twin (over the trace).
@@ -75,15 +80,33 @@ pub struct FaultSummary {
     pub lste_pp_um: (f64, f64),
 }
 
-/// Solves the healthy twin of `v` (its faults removed).
-pub fn compare(v: &Variant, tracker: PassTracker) -> anyhow::Result<FaultComparison> {
+/// Solves the healthy twin of `v` (its faults removed), collecting its excitation for the
+/// dynamics (with `[dynamics]`) and its LSTE (when `lste` asks).
+pub fn compare(v: &Variant, tracker: PassTracker, lste: bool) -> anyhow::Result<FaultComparison> {
     let mut twin = v.clone();
     twin.analysis = v.analysis.without_faults();
-    let healthy = runner::solve(&twin, &mut (), |_| Ok(())).context("solving the healthy twin")?;
+    let mut excitation = v
+        .spec
+        .dynamics
+        .is_some()
+        .then(|| ExcitationSamples::new(&v.analysis));
+    let mut series = lste.then(|| Vec::with_capacity(v.analysis.sweep().len()));
+    let healthy = runner::solve(&twin, &mut (), |p| {
+        if let Some(x) = excitation.as_mut() {
+            x.push(p);
+        }
+        if let Some(l) = series.as_mut() {
+            l.push(p.result.lste);
+        }
+        Ok(())
+    })
+    .context("solving the healthy twin")?;
     Ok(FaultComparison {
         healthy,
         in_mesh: tracker.in_mesh,
         label: label(&v.analysis),
+        healthy_excitation: excitation,
+        healthy_lste: series,
     })
 }
 

@@ -16,6 +16,7 @@ pub mod plots;
 pub mod reference;
 pub mod run;
 pub mod runner;
+pub mod signatures_out;
 pub mod table;
 pub mod tolerance;
 pub mod unit;

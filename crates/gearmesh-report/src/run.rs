@@ -288,6 +288,21 @@ struct Single {
     excitation: Option<ExcitationSamples>,
 }
 
+/// The sweep's span as a signature record: whole pinion revolutions (a pinion revolution or the
+/// hunting period), else None (a mesh-cycle record holds no shaft orders).
+pub fn signature_record(a: &gearmesh::Analysis) -> Option<gearmesh::signatures::Record> {
+    use gearmesh::mesh_cycle::Span;
+    let sw = a.sweep();
+    let (zp, zg) = (a.pair().pinion.teeth, a.pair().gear.teeth);
+    matches!(sw.span, Span::PinionRevolution | Span::HuntingPeriod).then(|| {
+        gearmesh::signatures::Record {
+            pinion_teeth: zp,
+            gear_teeth: zg,
+            revolutions: sw.len() as f64 / sw.positions_per_cycle as f64 / f64::from(zp),
+        }
+    })
+}
+
 /// The sinks of a run without a study: the tables, `result.json`, the passes of faulty teeth
 /// and the dynamics' excitation, fed position by position.
 struct SingleSinks<'a> {
@@ -295,12 +310,16 @@ struct SingleSinks<'a> {
     components: Option<NamedTable<'a, export::ComponentsTable>>,
     passes: Option<PassTracker>,
     excitation: Option<ExcitationSamples>,
+    lste: Option<Vec<f64>>,
 }
 
 impl SingleSinks<'_> {
     fn push(&mut self, p: &SweepPoint, json: Option<&mut Json>) -> anyhow::Result<()> {
         if let Some(t) = self.passes.as_mut() {
             t.push(p);
+        }
+        if let Some(l) = self.lste.as_mut() {
+            l.push(p.result.lste);
         }
         if let Some(x) = self.excitation.as_mut() {
             x.push(p);
@@ -350,6 +369,7 @@ fn solve_single(
             .dynamics
             .is_some()
             .then(|| ExcitationSamples::new(&v.analysis)),
+        lste: signature_record(&v.analysis).map(|_| Vec::with_capacity(v.analysis.sweep().len())),
     };
     if let Some(j) = json.as_mut() {
         json_context(j.begin_variant(1, ""))?;
@@ -371,9 +391,13 @@ fn solve_single(
         json_context(j.end_variant(&v.analysis, &r.summary, &r.warnings, &v.spec))?;
     }
     let fault = match sinks.passes {
-        Some(t) => Some(write_faults(v, t, &r, staging)?),
+        Some(t) => Some(write_faults(v, t, &r, staging, sinks.lste.is_some())?),
         None => None,
     };
+    if let (Some(lste), Some(record)) = (&sinks.lste, signature_record(&v.analysis)) {
+        let healthy = fault.as_ref().and_then(|f| f.healthy_lste.as_deref());
+        crate::signatures_out::write_quasi_static(staging, tables, &record, lste, healthy)?;
+    }
     Ok(Single {
         result: r,
         fault,
@@ -387,8 +411,9 @@ fn write_faults(
     passes: PassTracker,
     r: &VariantResult,
     staging: &Folder,
+    lste: bool,
 ) -> Result<FaultComparison, Failure> {
-    let cmp = faults_out::compare(v, passes)?;
+    let cmp = faults_out::compare(v, passes, lste)?;
     faults_out::write_csv(staging.create("faults.csv")?, r, &cmp).context("writing faults.csv")?;
     faults_out::write_summary(staging.create("faults_summary.json")?, &v.analysis, r, &cmp)
         .context("writing faults_summary.json")?;
@@ -596,8 +621,16 @@ pub fn solve_into(
         Some(study) => Some(run_tolerance(first, study, opts, folder, progress)?),
         None => None,
     };
+    let healthy = fault.as_ref().and_then(|f| f.healthy_excitation.clone());
     let dynamics = match (&first.spec.dynamics, excitation) {
-        (Some(d), Some(x)) => Some(crate::dynamics_out::run(first, d, x, folder)?),
+        (Some(d), Some(x)) => Some(crate::dynamics_out::run(
+            first,
+            d,
+            x,
+            healthy,
+            folder,
+            opts.format.tables(),
+        )?),
         _ => None,
     };
     let outcome = RunOutcome {

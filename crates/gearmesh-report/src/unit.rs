@@ -184,7 +184,7 @@ pub fn solve_stages(
             Ok(())
         })?;
         let dynamics = match (&v.spec.dynamics, x) {
-            (Some(d), Some(x)) => Some(crate::dynamics_out::solve(&v.analysis, d, x)?),
+            (Some(d), Some(x)) => Some(crate::dynamics_out::solve(&v.analysis, d, x, None)?),
             _ => None,
         };
         out.push(StageSolve { result, dynamics });

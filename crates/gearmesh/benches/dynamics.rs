@@ -66,7 +66,7 @@ fn benches(c: &mut Criterion) {
     g.bench_function("35 speeds, static starts, both cores", |b| {
         b.iter(|| {
             black_box(
-                dynamics::sweep(&ex, &model, &s, &speeds, Start::Static, None)
+                dynamics::sweep(&ex, &model, &s, &speeds, Start::Static, &[])
                     .unwrap()
                     .len(),
             )

@@ -133,6 +133,7 @@ pub const KEYS: &[KeyDoc] = &[
     KeyDoc { path: "dynamics.bearing_damping_ratio", default: "0.02", doc: "bearing damping ratio: c_b = 2ζ_b sqrt(k_b m)", range: Some(Range::closed(0.0, 1.0)) },
     KeyDoc { path: "dynamics.start", default: "\"static\"", doc: "each speed of a list starts from: \"static\" (the static solution, separate steady states) | \"continuation\" (the previous speed's end: a run-up or run-down in list order)", range: None },
     KeyDoc { path: "dynamics.spectrum_speed_rpm", default: "the first speed", doc: "speed whose time history (dynamics.csv) and DTE spectrum are written (the nearest listed speed)", range: Some(Range::left_open(0.0, 1e6)) },
+    KeyDoc { path: "dynamics.history_speeds_rpm", default: "none", doc: "more speeds whose time histories are written to dynamics_histories.csv (the nearest listed speeds, at most 50)", range: Some(Range::left_open(0.0, 1e6)) },
     KeyDoc { path: "dynamics.iso_pitch_deviation_um", default: "0.0", doc: "ISO 6336-1 K_v method B: effective base-pitch deviation f_pb,eff (µm)", range: Some(Range::closed(0.0, 1e3)) },
     KeyDoc { path: "dynamics.iso_profile_deviation_um", default: "0.0", doc: "ISO 6336-1 K_v method B: effective profile form deviation f_fα,eff (µm)", range: Some(Range::closed(0.0, 1e3)) },
     KeyDoc { path: "dynamics.iso_tip_relief_um", default: "the larger tip relief", doc: "ISO 6336-1 K_v method B: tip relief C_a (µm)", range: Some(Range::closed(0.0, 1e3)) },
@@ -437,9 +438,9 @@ pub fn expected_type(path: &str) -> Option<Expected> {
         | "{gear}.internal" => Expected::Boolean,
         "model.contact" | "model.tooth_modulus" | "model.tooth_form" => Expected::Text,
         "profile_error.harmonics" | "tolerance.vary" | "{gear}.tooth" => Expected::Tables,
-        "{gear}.pitch_deviation.cumulative_um" | "{gear}.pitch_deviation.single_um" => {
-            Expected::Numbers
-        }
+        "{gear}.pitch_deviation.cumulative_um"
+        | "{gear}.pitch_deviation.single_um"
+        | "dynamics.history_speeds_rpm" => Expected::Numbers,
         _ if leaf.starts_with("{gear}.profile_deviation.") => Expected::Numbers,
         _ if doc.default.starts_with('"') => Expected::Text,
         _ => Expected::Number,

@@ -315,7 +315,7 @@ fn check_top_level(table: &toml::Table, text: &str, out: &mut Vec<InputProblem>)
     keys::check_unknown_keys(&shared, text, out);
     keys::check_types(&shared, text, out);
     if let Some(toml::Value::Table(d)) = table.get("dynamics") {
-        for k in ["speed_rpm", "spectrum_speed_rpm"]
+        for k in ["speed_rpm", "spectrum_speed_rpm", "history_speeds_rpm"]
             .into_iter()
             .filter(|k| d.contains_key(*k))
         {
@@ -486,6 +486,7 @@ fn apply_load(
         }
         d.speed_rpm = Some(crate::dynamics::spec::Speeds::One(n));
         d.spectrum_speed_rpm = None;
+        d.history_speeds_rpm = None;
     }
 }
 

@@ -176,6 +176,7 @@ pub struct SpeedResult {
     /// Contact-state changes located in the record.
     pub events: usize,
     /// FM0, FM4, NA4 and sideband levels of the DTE record (RMS values in m).
+    #[serde(skip)]
     pub dte_condition: Indicators,
     /// The order spectra of the record.
     #[serde(skip)]
@@ -318,7 +319,11 @@ pub fn steps_per_period(
     let f_max = freqs.iter().copied().fold(0.0, f64::max);
     let by_mesh = settings.steps_per_mesh_cycle as f64 * excitation.mesh_cycles_per_period();
     let by_mode = period_s * f_max * STEPS_PER_NATURAL_PERIOD as f64;
-    by_mesh.max(by_mode).ceil().max(4.0) as usize
+    let n = by_mesh.max(by_mode).ceil().max(4.0) as usize;
+    // Whole steps per mesh cycle, so every cycle of a periodic mesh sees the same samples (a
+    // healthy pair's response then has no content between the mesh harmonics).
+    let cycles = excitation.mesh_cycles_per_period().round().max(1.0) as usize;
+    n.div_ceil(cycles) * cycles
 }
 
 /// Most time steps in one excitation period (a speed needing more is refused by
@@ -718,15 +723,15 @@ pub enum Start {
     Continuation,
 }
 
-/// Simulates every speed of `speeds_rpm`; the history is kept for the speed at index
-/// `history_at`, if any.
+/// Simulates every speed of `speeds_rpm`; the history is kept for the speeds at the indices
+/// `history_at`.
 pub fn sweep(
     excitation: &Excitation,
     model: &DynamicModel,
     settings: &Settings,
     speeds_rpm: &[f64],
     start: Start,
-    history_at: Option<usize>,
+    history_at: &[usize],
 ) -> Result<Vec<SpeedResult>, DynamicsError> {
     use rayon::prelude::*;
     match start {
@@ -734,15 +739,29 @@ pub fn sweep(
             .par_iter()
             .enumerate()
             .map(|(i, &s)| {
-                simulate(excitation, model, settings, s, None, history_at == Some(i)).map(|r| r.0)
+                simulate(
+                    excitation,
+                    model,
+                    settings,
+                    s,
+                    None,
+                    history_at.contains(&i),
+                )
+                .map(|r| r.0)
             })
             .collect(),
         Start::Continuation => {
             let mut out = Vec::with_capacity(speeds_rpm.len());
             let mut state = None;
             for (i, &s) in speeds_rpm.iter().enumerate() {
-                let (r, end) =
-                    simulate(excitation, model, settings, s, state, history_at == Some(i))?;
+                let (r, end) = simulate(
+                    excitation,
+                    model,
+                    settings,
+                    s,
+                    state,
+                    history_at.contains(&i),
+                )?;
                 out.push(r);
                 state = Some(end);
             }

@@ -65,6 +65,8 @@ pub struct DynamicsSpec {
     pub start: Start,
     /// The speed whose time history and DTE spectrum are written (nearest listed speed).
     pub spectrum_speed_rpm: Option<f64>,
+    /// Further speeds whose histories are written to `dynamics_histories.csv` (nearest listed).
+    pub history_speeds_rpm: Option<Vec<f64>>,
     /// ISO 6336-1 K_v: effective base-pitch deviation f_pb,eff (µm).
     #[serde(default)]
     pub iso_pitch_deviation_um: f64,
@@ -99,6 +101,8 @@ fn default_bearing_damping() -> f64 {
 
 /// Most speeds in one list.
 pub const MAX_SPEEDS: usize = 2000;
+/// Most speeds whose histories are kept (each up to `MAX_HISTORY` samples).
+pub const MAX_HISTORY_SPEEDS: usize = 50;
 
 /// A validated `[dynamics]`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -117,6 +121,10 @@ pub struct DynamicsConfig {
     pub start: Start,
     /// Index of the speed whose history is kept.
     pub history_index: usize,
+    /// Indices of every speed whose history is kept (ascending; `history_index` among them).
+    pub history_indices: Vec<usize>,
+    /// True when `history_speeds_rpm` asked for histories (`dynamics_histories.csv`).
+    pub histories_asked: bool,
     /// ISO 6336-1 K_v inputs.
     pub iso: IsoDeviations,
 }
@@ -276,6 +284,24 @@ impl DynamicsSpec {
                 "rpm",
             );
         }
+        if let Some(list) = &self.history_speeds_rpm {
+            if list.is_empty() || list.len() > MAX_HISTORY_SPEEDS {
+                c.0.push(InputProblem {
+                    key: "dynamics.history_speeds_rpm".into(),
+                    value: format!("{} speeds", list.len()),
+                    message: format!("a history list needs 1 to {MAX_HISTORY_SPEEDS} speeds"),
+                    location: None,
+                });
+            }
+            for (i, &s) in list.iter().enumerate() {
+                c.num(
+                    &format!("history_speeds_rpm[{i}]"),
+                    s,
+                    const { crate::keys::range("dynamics.history_speeds_rpm") },
+                    "rpm",
+                );
+            }
+        }
         c.num(
             "iso_pitch_deviation_um",
             self.iso_pitch_deviation_um,
@@ -351,14 +377,23 @@ impl DynamicsSpec {
             pinion_mass: self.pinion_mass_kg.unwrap_or(dp.1),
             gear_mass: self.gear_mass_kg.unwrap_or(dg.1),
         });
-        let history_index = match self.spectrum_speed_rpm {
-            None => 0,
-            Some(s) => speeds_rpm
+        let nearest = |s: f64| {
+            speeds_rpm
                 .iter()
                 .enumerate()
                 .min_by(|a, b| (a.1 - s).abs().total_cmp(&(b.1 - s).abs()))
-                .map_or(0, |(i, _)| i),
+                .map_or(0, |(i, _)| i)
         };
+        let history_index = self.spectrum_speed_rpm.map_or(0, nearest);
+        let mut history_indices: Vec<usize> = self
+            .history_speeds_rpm
+            .iter()
+            .flatten()
+            .map(|&s| nearest(s))
+            .chain([history_index])
+            .collect();
+        history_indices.sort_unstable();
+        history_indices.dedup();
         let d = deviations;
         let relief = [&d.pinion_relief, &d.gear_relief]
             .into_iter()
@@ -387,6 +422,8 @@ impl DynamicsSpec {
             },
             start: self.start,
             history_index,
+            history_indices,
+            histories_asked: self.history_speeds_rpm.is_some(),
             iso: IsoDeviations {
                 pitch_um: self.iso_pitch_deviation_um,
                 profile_um: self.iso_profile_deviation_um,
