@@ -185,7 +185,7 @@ pub fn save(
     dir: std::path::PathBuf,
     format: &str,
     plots: bool,
-    components: bool,
+    components: Option<bool>,
     exports: Vec<String>,
 ) -> BindResult<Vec<String>> {
     use gearmesh_report::run::{self, Format, RunOptions};
@@ -213,7 +213,11 @@ pub fn save(
         exports,
         format,
         plots,
-        components,
+        components: match components {
+            None => run::Components::Auto,
+            Some(true) => run::Components::Always,
+            Some(false) => run::Components::Never,
+        },
         ..RunOptions::new(dir)
     };
     match py.detach(|| run::run(&loaded, &opts, &mut ())) {

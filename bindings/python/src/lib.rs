@@ -199,16 +199,16 @@ impl RunResult {
     }
 
     /// Writes the output folder of `gearmesh run` for this result's input into `dir`:
-    /// `format` "csv" | "parquet" | "json", figures with `plots=True`, components table unless
-    /// `components=False`, and `exports` such as ["fourier:10", "table"]. Returns the files.
-    #[pyo3(signature = (dir, format="csv", plots=false, components=true, exports=Vec::new()))]
+    /// `format` "csv" | "parquet" | "json", figures with `plots=True`, components table up to 100,000
+    /// positions unless `components=False` (above only with `components=True`), and `exports` such as ["fourier:10", "table"]. Returns the files.
+    #[pyo3(signature = (dir, format="csv", plots=false, components=None, exports=Vec::new()))]
     fn save(
         &self,
         py: Python<'_>,
         dir: std::path::PathBuf,
         format: &str,
         plots: bool,
-        components: bool,
+        components: Option<bool>,
         exports: Vec<String>,
     ) -> PyResult<Vec<String>> {
         Ok(export::save(

@@ -104,8 +104,11 @@ pub struct RunArgs {
     pub no_plots: bool,
     /// Skip components.csv (every compliance of every pair: the largest file by far, about
     /// 400 bytes per position).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "components")]
     pub no_components: bool,
+    /// Write components.csv even above 100,000 positions (where it is left out by default).
+    #[arg(long)]
+    pub components: bool,
     /// Print nothing but errors (no progress bar, summary or warnings).
     #[arg(long, short)]
     pub quiet: bool,
@@ -120,7 +123,11 @@ impl RunArgs {
             exports: self.export.clone(),
             format: self.format.report(),
             plots: !self.no_plots,
-            components: !self.no_components,
+            components: match (self.components, self.no_components) {
+                (true, _) => run::Components::Always,
+                (_, true) => run::Components::Never,
+                _ => run::Components::Auto,
+            },
         }
     }
 }

@@ -60,6 +60,7 @@ fn example_value<'a>(key: &str, default: &'a str) -> &'a str {
         "steps_per_mesh_cycle" => "360",
         "bearing_stiffness_n_per_m" => "5.0e8",
         "spectrum_speed_rpm" => "2000.0",
+        "history_speeds_rpm" => "[1000.0, 3000.0]",
         "iso_tip_relief_um" => "10.0",
         "vary" => "[{ parameter = \"pinion.tip_relief.amplitude_um\", distribution = \"uniform\", low = 8.0, high = 16.0 }]",
         _ => documented(),

@@ -26,11 +26,11 @@ fn single_speed_writes_the_history_and_the_summary_block() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "time_s,angle_deg,dte_um,lste_um,mesh_force_n,contact"
+        "time_s,angle_deg,dte_um,lste_um,mesh_force_n,contact,dte_residual_um,dte_difference_um"
     );
     // One revolution of 40 mesh cycles × 360 steps.
     assert_eq!(lines.clone().count(), 40 * 360);
-    assert!(lines.all(|l| l.ends_with(",drive")));
+    assert!(lines.all(|l| l.contains(",drive,")));
     assert!(!dir.path().join("out/dynamics_sweep.csv").exists());
     let s: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap(),
@@ -78,7 +78,7 @@ fn a_speed_list_writes_one_row_per_speed_and_the_figures() {
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(
         rows[0],
-        "speed_rpm,mesh_frequency_hz,dynamic_factor,iso_kv,dte_mean_um,dte_pp_um,dte_rms_um,contact_loss_fraction,back_side_fraction,force_min_n,steady,response_periods"
+        "speed_rpm,mesh_frequency_hz,dynamic_factor,iso_kv,dte_mean_um,dte_pp_um,dte_rms_um,contact_loss_fraction,back_side_fraction,force_min_n,steady,response_periods,fm0,fm4,na4,dte_residual_rms_um,dte_difference_rms_um,sideband_level_pinion,sideband_level_gear"
     );
     assert_eq!(rows.len(), 4);
     assert!(
@@ -90,6 +90,8 @@ fn a_speed_list_writes_one_row_per_speed_and_the_figures() {
         "fig_f_dynamic_factor.png",
         "fig_g_dte_over_speed.svg",
         "fig_h_dte_spectrum.png",
+        "fig_l_campbell.png",
+        "fig_l_campbell.svg",
     ] {
         assert!(dir.path().join("out").join(f).exists(), "{f}");
     }
@@ -152,4 +154,83 @@ fn bad_dynamics_input_names_the_key_the_value_and_the_range() {
     let out = gearmesh(&["check", "bad.toml"], dir.path());
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("dynamics.speed_rpm = 0"));
+}
+
+/// Reads a CSV into its header and rows of fields.
+fn table(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+fn col(header: &[String], name: &str) -> usize {
+    header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+}
+
+#[test]
+fn a_cracked_pinion_shows_its_sidebands_and_kurtosis_beside_the_healthy_twin() {
+    // Table 1 with a 1 mm root crack on pinion tooth 3 over a pinion revolution, three speeds,
+    // histories of two. Independent truths: (1) at 100 rpm the response is quasi-static (the
+    // 10.8 kHz mesh mode is 160× the 67 Hz mesh frequency), so each dynamic sideband equals the
+    // quasi-static LSTE's of sidebands.csv, the second path through the same record (within 2 %
+    // of the sideband or 1e-4 µm: the residual ringing after each pass of the crack); (2) the
+    // healthy twin is mesh-periodic: no residual, so blank FM4/NA4 (a kurtosis of nothing) and
+    // sideband amplitudes < 1e-6 µm; (3) the crack's once-per-revolution dip makes the difference
+    // signal impulsive: FM4 > 10 (3 for Gaussian noise, 1.5 for a sine).
+    let dir = tempfile::tempdir().unwrap();
+    let input = format!(
+        "{}\n[pinion.crack]\ntooth = 3\ndepth_mm = 1.0\n[sweep]\npositions_per_cycle = 90\nspan = \"pinion_revolution\"\n[dynamics]\nspeed_rpm = [100.0, 6000.0, 12000.0]\nhistory_speeds_rpm = [6000.0, 12000.0]\n",
+        PAIR
+    );
+    std::fs::write(dir.path().join("crack.toml"), input).unwrap();
+    let out = gearmesh(
+        &["run", "crack.toml", "-o", "out", "-q", "--no-plots"],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let o = dir.path().join("out");
+    let (h, rows) = table(&o.join("dynamics_sweep.csv"));
+    assert_eq!(rows.len(), 3);
+    for r in &rows {
+        let fm4: f64 = r[col(&h, "fm4")].parse().unwrap();
+        assert!(fm4 > 10.0, "FM4 {fm4} at {} rpm", r[0]);
+        assert_eq!(r[col(&h, "fm4_healthy")], "", "the twin has no residual");
+        let res: f64 = r[col(&h, "dte_residual_rms_healthy_um")].parse().unwrap();
+        assert!(res < 1e-6, "healthy residual {res} µm");
+    }
+    // (1) dynamic sidebands at 100 rpm against the quasi-static ones.
+    let (qh, q) = table(&o.join("sidebands.csv"));
+    let (dh, d) = table(&o.join("dynamics_sidebands.csv"));
+    let slow: Vec<&Vec<String>> = d.iter().filter(|r| r[0] == "100").collect();
+    assert_eq!(slow.len(), q.len());
+    assert_eq!(q.len(), 2 * 3 * 20, "2 shafts × 3 harmonics × 20 sidebands");
+    let (qa, da) = (col(&qh, "lste_amplitude_um"), col(&dh, "dte_amplitude_um"));
+    for (a, b) in q.iter().zip(&slow) {
+        let (x, y): (f64, f64) = (a[qa].parse().unwrap(), b[da].parse().unwrap());
+        assert!((x - y).abs() <= 0.02 * x + 1e-4, "{a:?} vs {b:?}");
+        let healthy: f64 = b[col(&dh, "dte_amplitude_healthy_um")].parse().unwrap();
+        assert!(healthy < 1e-6, "{b:?}");
+    }
+    // The spectra: 3 speeds × (4·40 + 11) orders, the mesh order's frequency z_p n/60.
+    let (sh, s) = table(&o.join("dynamics_spectra.csv"));
+    assert_eq!(s.len(), 3 * (4 * 40 + 11));
+    let mesh = s
+        .iter()
+        .find(|r| r[0] == "6000" && r[col(&sh, "order")] == "40")
+        .unwrap();
+    assert_eq!(mesh[col(&sh, "frequency_hz")], "4000");
+    // Histories of both listed speeds (one revolution of 40 cycles × 90 steps each).
+    let (hh, hist) = table(&o.join("dynamics_histories.csv"));
+    assert_eq!(hh[0], "speed_rpm");
+    for sp in ["6000", "12000"] {
+        let n = hist.iter().filter(|r| r[0] == sp).count();
+        assert!(n >= 40 * 90, "{sp}: {n} rows");
+    }
 }

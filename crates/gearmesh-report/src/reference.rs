@@ -193,6 +193,21 @@ pub const OTHER_COLUMN_DOCS: &[(&str, &str, &str)] = &[
     ("dynamics_sweep.csv", "dte_mean_um, dte_pp_um, dte_rms_um", "mean, peak-to-peak and RMS about the mean of the DTE (µm)"),
     ("dynamics_sweep.csv", "contact_loss_fraction, back_side_fraction", "fraction of the record without drive-side contact; in back-side contact"),
     ("dynamics_sweep.csv", "force_min_n, steady, response_periods", "smallest mesh force (N); steady state reached; response period in excitation periods"),
+    ("dynamics.csv", "dte_residual_um, dte_difference_um", "the DTE's residual signal (mesh harmonics and shaft orders 1, 2 of both gears removed) and difference signal (first-order sidebands removed too), µm (docs/model.md §26)"),
+    ("dynamics_histories.csv", "speed_rpm", "with `dynamics.history_speeds_rpm`: the speed of each row's history; the other columns as dynamics.csv"),
+    ("dynamics_sweep.csv", "fm0, fm4, na4", "condition indicators of the DTE record: FM0 = peak-to-peak / Σ mesh-harmonic amplitudes, FM4 = kurtosis of the difference signal, NA4 = kurtosis of the residual (blank when the residual is numerically zero)"),
+    ("dynamics_sweep.csv", "dte_residual_rms_um, dte_difference_rms_um", "RMS of the residual and difference signals (µm)"),
+    ("dynamics_sweep.csv", "sideband_level_pinion, sideband_level_gear", "Σ of the 10 + 10 sidebands f_m ± k f_r of each shaft over the amplitude at f_m (–)"),
+    ("dynamics_sweep.csv", "fm4_healthy, na4_healthy, dte_residual_rms_healthy_um, sideband_level_pinion_healthy, sideband_level_gear_healthy", "with faults: the same of the healthy twin (the input without its faults) at the same speed"),
+    ("dynamics_spectra.csv", "speed_rpm, order, frequency_hz, mesh_harmonic", "one row per speed and order bin: order of the pinion speed, its frequency (Hz) and order / z_p; up to 4 mesh harmonics + 11 orders; `.parquet` with `--format parquet`"),
+    ("dynamics_spectra.csv", "dte_amplitude_um, dte_phase_deg", "DTE amplitude (µm) and phase (degrees) of A cos(order·θ + φ), θ the pinion angle of the record"),
+    ("dynamics_spectra.csv", "mesh_force_amplitude_n, mesh_force_phase_deg", "dynamic mesh force amplitude (N) and phase (degrees)"),
+    ("dynamics_spectra.csv", "bearing_force_pinion_amplitude_n, bearing_force_pinion_phase_deg, bearing_force_gear_amplitude_n, bearing_force_gear_phase_deg", "with bearings: the bearing force k_b y + c_b ẏ along the line of action of each gear (N, degrees)"),
+    ("dynamics_spectra.csv", "dte_amplitude_healthy_um", "with faults: the healthy twin's DTE amplitude (µm)"),
+    ("dynamics_sidebands.csv", "speed_rpm, shaft, mesh_harmonic, sideband", "one row per speed, modulating shaft (pinion or gear), mesh harmonic m = 1 … 3 and sideband k = −10 … 10 (not 0)"),
+    ("dynamics_sidebands.csv", "order, frequency_hz", "m z_p + k (pinion) or m z_p + k z_p/z_g (gear) orders of the pinion speed, and the frequency (Hz)"),
+    ("dynamics_sidebands.csv", "dte_amplitude_um, relative_to_mesh_db, dte_amplitude_healthy_um", "DTE amplitude (µm), 20 log10 of it over the amplitude at m f_m (dB; blank at zero), the healthy twin's amplitude (µm, with faults)"),
+    ("sidebands.csv", "lste_amplitude_um, lste_amplitude_healthy_um", "a run over a pinion revolution or the hunting period: the same sidebands of the quasi-static LSTE (columns shaft … relative_to_mesh_db as dynamics_sidebands.csv, without speed)"),
     ("unit_summary.csv", "stage, folder, name, input", "a gear unit's stage (1-based, input first), its sub-folder `stage{k}`, name and pair file (blank inline; docs/input.md §7)"),
     ("unit_summary.csv", "pinion_teeth, gear_teeth, ratio", "z1, z2 and u = z2/z1"),
     ("unit_summary.csv", "pinion_torque_nm, pinion_speed_rpm, mesh_frequency_hz", "the stage's pinion torque (N·m) and speed (rpm) carried through the ratios without losses (docs/model.md §25), f_z = z1·n1/60 (Hz); speed and f_z blank without `unit.input_speed_rpm`"),
@@ -245,9 +260,32 @@ mod tests {
             .chain(&TABLE_COLUMNS)
             .chain(&crate::dynamics_out::HISTORY_COLUMNS)
             .chain(&crate::dynamics_out::SWEEP_COLUMNS)
+            .chain(&crate::dynamics_out::SWEEP_HEALTHY_COLUMNS)
             .chain(&crate::unit::UNIT_SUMMARY_COLUMNS)
         {
             assert!(text.contains(&format!("`{c}`")), "{c}");
+        }
+        use crate::signatures_out::{SidebandTable, SpectraTable};
+        use crate::table::Columns;
+        let tables = [
+            SpectraTable {
+                bearings: true,
+                healthy: true,
+            }
+            .columns(),
+            SidebandTable {
+                dynamic: true,
+                healthy: true,
+            }
+            .columns(),
+            SidebandTable {
+                dynamic: false,
+                healthy: true,
+            }
+            .columns(),
+        ];
+        for c in tables.iter().flatten() {
+            assert!(text.contains(&format!("`{}`", c.name)), "{}", c.name);
         }
     }
 }

@@ -96,8 +96,42 @@ pub struct RunOptions {
     pub format: Format,
     /// Draw the figures.
     pub plots: bool,
-    /// Write `components` (every compliance of every pair).
-    pub components: bool,
+    /// Whether `components` (every compliance of every pair) is written.
+    pub components: Components,
+}
+
+/// Above this many positions `components` is written only when asked: a hunting period of a
+/// 23/41 pair at 360 positions per cycle would otherwise write ~190 MB unasked.
+pub const LEAN_POSITIONS: usize = 100_000;
+
+/// When `components` is written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Components {
+    /// Up to [`LEAN_POSITIONS`] positions (the default).
+    #[default]
+    Auto,
+    /// Always (`--components`).
+    Always,
+    /// Never (`--no-components`).
+    Never,
+}
+
+impl Components {
+    /// Whether a run of `positions` positions writes it.
+    pub fn writes(self, positions: usize) -> bool {
+        match self {
+            Self::Auto => positions <= LEAN_POSITIONS,
+            Self::Always => true,
+            Self::Never => false,
+        }
+    }
+
+    /// The note of a run that left it out by the lean default, if this one did.
+    pub fn lean_note(self, positions: usize) -> Option<String> {
+        (self == Self::Auto && !self.writes(positions)).then(|| {
+            format!("components.csv was not written: {positions} positions exceed {LEAN_POSITIONS} (it would take about {} MB); pass --components (Python: components=True) to write it", positions * 400 / 1_000_000)
+        })
+    }
 }
 
 impl RunOptions {
@@ -109,7 +143,7 @@ impl RunOptions {
             exports: Vec::new(),
             format: Format::Csv,
             plots: true,
-            components: true,
+            components: Components::Auto,
         }
     }
 }
@@ -205,7 +239,7 @@ fn check_work(opts: &RunOptions, loaded: &Loaded) -> Result<(), Failure> {
             } else {
                 ""
             },
-            work.describe(opts.components)
+            work.describe(opts.components.writes(work.positions as usize))
         ),
     ))
 }
@@ -354,7 +388,7 @@ fn solve_single(
                 pair_columns: export::pair_columns(&v.analysis),
             },
         )?,
-        components: match opts.components {
+        components: match opts.components.writes(v.analysis.sweep().len()) {
             true => Some(NamedTable::create(
                 staging,
                 "components",
@@ -574,6 +608,10 @@ pub fn run(
     let mut outcome = solve_into(loaded, opts, &staging.root(), progress)?;
     outcome.files = staging.files().context("listing the results")?;
     outcome.notes = staging.commit("gearmesh run")?;
+    if loaded.study.is_none() {
+        let n = loaded.variants[0].analysis.sweep().len();
+        outcome.notes.extend(opts.components.lean_note(n));
+    }
     Ok(outcome)
 }
 

@@ -519,7 +519,7 @@ mod tests {
         assert!((u.stages[1].variants[0].analysis.torque() - 100.0).abs() < 1e-12);
         let mut opts = RunOptions::new(tmp.path().join("out"));
         opts.plots = false;
-        opts.components = false;
+        opts.components = run::Components::Never;
         let o = run_unit(&u, &opts, &mut ()).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(
             o.files,

@@ -150,7 +150,7 @@ fn inverse(mut spec: Vec<Complex64>, n: usize) -> Option<Vec<f64>> {
     let mut planner = realfft::RealFftPlanner::<f64>::new();
     let ifft = planner.plan_fft_inverse(n);
     spec[0].im = 0.0;
-    if n.is_multiple_of(2) {
+    if n % 2 == 0 {
         if let Some(last) = spec.last_mut() {
             last.im = 0.0;
         }

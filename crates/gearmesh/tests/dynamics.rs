@@ -177,7 +177,7 @@ fn resonance_sweep(zeta: f64) -> (f64, f64, f64) {
         &Settings::default(),
         &speeds,
         Start::Static,
-        None,
+        &[],
     )
     .unwrap();
     assert!(rs
@@ -289,8 +289,8 @@ fn separation_and_the_jump_between_run_up_and_run_down() {
         .collect();
     let down: Vec<f64> = up.iter().rev().copied().collect();
     let s = Settings::default();
-    let ru = sweep(&ex, &model, &s, &up, Start::Continuation, None).unwrap();
-    let mut rd = sweep(&ex, &model, &s, &down, Start::Continuation, None).unwrap();
+    let ru = sweep(&ex, &model, &s, &up, Start::Continuation, &[]).unwrap();
+    let mut rd = sweep(&ex, &model, &s, &down, Start::Continuation, &[]).unwrap();
     rd.reverse();
     for (a, b) in ru.iter().zip(&rd) {
         println!(

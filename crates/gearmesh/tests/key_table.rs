@@ -167,11 +167,23 @@ fn the_checks_refuse_outside_the_table_range_and_quote_it() {
             gearmesh::keys::expected_type(&path),
             Some(gearmesh::keys::Expected::Integer)
         );
+        let list = matches!(
+            gearmesh::keys::expected_type(&path),
+            Some(gearmesh::keys::Expected::Numbers)
+        );
         let v = outside(r);
         let value = if integer {
             format!("{}", v as i64)
+        } else if list {
+            format!("[{v:?}]")
         } else {
             format!("{v:?}")
+        };
+        // A list's entries are quoted by index.
+        let quoted = if list {
+            format!("{path}[0] = ")
+        } else {
+            format!("{path} = ")
         };
         // The key's own table after the base (TOML allows a table and a key once: merge into it,
         // replacing the base's value).
@@ -203,7 +215,7 @@ fn the_checks_refuse_outside_the_table_range_and_quote_it() {
             .expect_err(&format!("{path} = {value} accepted:\n{text}"))
             .to_string();
         assert!(
-            e.contains(&format!("{path} = ")) && e.contains(&format!(" in {r}")),
+            e.contains(&quoted) && e.contains(&format!(" in {r}")),
             "{path} = {value}: the message must quote the range {r}:\n{e}"
         );
         checked += 1;

@@ -539,7 +539,7 @@ fn settle(run: &Run, settings: &Settings, mut state: State) -> Result<Settled, D
 fn record_stride(total: usize) -> usize {
     let lo = total.div_ceil(MAX_HISTORY).max(1);
     (lo..=total)
-        .find(|s| total.is_multiple_of(*s))
+        .find(|s| total % s == 0)
         .unwrap_or(lo)
 }
 
