@@ -5,6 +5,7 @@
 use gearmesh::dynamics::spec::Speeds;
 use gearmesh::dynamics::{self, DynamicsSpec, Start};
 use gearmesh_report::dynamics_out::{self, ExcitationSamples};
+use gearmesh_report::signatures_out::{SidebandSet, SidebandTable, SpectraTable, SpeedPair};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -50,18 +51,43 @@ pub struct DynamicsResult {
     /// The speed of the time history (rpm).
     #[pyo3(get)]
     history_speed_rpm: f64,
+    /// FM0, FM4, NA4 of each speed's DTE (NaN where the residual is numerically zero).
+    #[pyo3(get)]
+    fm0: Py<PyArray1<f64>>,
+    /// FM4 = kurtosis of the DTE's difference signal.
+    #[pyo3(get)]
+    fm4: Py<PyArray1<f64>>,
+    /// NA4 = kurtosis of the DTE's residual signal.
+    #[pyo3(get)]
+    na4: Py<PyArray1<f64>>,
+    /// Pinion-rate sidebands of f_m over the amplitude at f_m.
+    #[pyo3(get)]
+    sideband_level_pinion: Py<PyArray1<f64>>,
+    /// Gear-rate sidebands of f_m over the amplitude at f_m.
+    #[pyo3(get)]
+    sideband_level_gear: Py<PyArray1<f64>>,
     /// Time (s), shape (T,).
     #[pyo3(get)]
     time_s: Py<PyArray1<f64>>,
-    /// Dynamic transmission error (m), shape (T,).
+    /// Dynamic transmission error (µm), shape (T,).
     #[pyo3(get)]
-    dte: Py<PyArray1<f64>>,
-    /// Quasi-static LSTE at the same angles (m), shape (T,).
+    dte_um: Py<PyArray1<f64>>,
+    /// Quasi-static LSTE at the same angles (µm), shape (T,).
     #[pyo3(get)]
-    lste: Py<PyArray1<f64>>,
+    lste_um: Py<PyArray1<f64>>,
     /// Dynamic mesh force (N), shape (T,).
     #[pyo3(get)]
-    mesh_force: Py<PyArray1<f64>>,
+    mesh_force_n: Py<PyArray1<f64>>,
+    /// The DTE's residual signal (µm), shape (T,).
+    #[pyo3(get)]
+    dte_residual_um: Py<PyArray1<f64>>,
+    /// The DTE's difference signal (µm), shape (T,).
+    #[pyo3(get)]
+    dte_difference_um: Py<PyArray1<f64>>,
+    /// Every speed's result (spectra and sidebands for the DataFrames).
+    results: Vec<dynamics::SpeedResult>,
+    /// The bearing model is on.
+    bearings: bool,
     /// Contact state: 1 drive side, 0 separated, −1 back side, shape (T,), int8.
     #[pyo3(get)]
     contact: Py<PyArray1<i8>>,
@@ -72,6 +98,47 @@ pub struct DynamicsResult {
 
 #[pymethods]
 impl DynamicsResult {
+    /// Every speed's order spectra as a pandas DataFrame indexed by (speed_rpm, order): the
+    /// columns of `dynamics_spectra.csv` (amplitudes in µm and N, phases in degrees).
+    fn spectra<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let def = SpectraTable {
+            bearings: self.bearings,
+            healthy: false,
+        };
+        let pairs: Vec<SpeedPair> = self
+            .results
+            .iter()
+            .map(|run| SpeedPair { run, healthy: None })
+            .collect();
+        let df = crate::export::rows_frame(py, &def, &pairs, "Dynamics.spectra")?;
+        df.call_method1("set_index", (vec!["speed_rpm", "order"],))
+    }
+
+    /// Every speed's sidebands f_m ± k f_r of both shafts as a pandas DataFrame indexed by
+    /// (speed_rpm, shaft, mesh_harmonic, sideband): the columns of `dynamics_sidebands.csv`.
+    fn sidebands<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let def = SidebandTable {
+            dynamic: true,
+            healthy: false,
+        };
+        let sets: Vec<SidebandSet> = self
+            .results
+            .iter()
+            .filter_map(|r| {
+                Some(SidebandSet {
+                    speed_rpm: Some(r.speed_rpm),
+                    run: &r.spectra.as_ref()?.dte,
+                    healthy: None,
+                })
+            })
+            .collect();
+        let df = crate::export::rows_frame(py, &def, &sets, "Dynamics.sidebands")?;
+        df.call_method1(
+            "set_index",
+            (vec!["speed_rpm", "shaft", "mesh_harmonic", "sideband"],),
+        )
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let s = self.summary.bind(py);
         let f: f64 = match s.get_item("mesh_mode_frequency_hz")? {
@@ -212,6 +279,16 @@ fn run(
         .clone()
         .unwrap_or_default();
     let internal = |e: serde_json::Error| BindError::Internal(format!("summary: {e}"));
+    let um = |v: &[f64]| -> Vec<f64> { v.iter().map(|x| x * 1e6).collect() };
+    let mut speeds = serde_json::to_value(&results).map_err(internal)?;
+    if let Some(list) = speeds.as_array_mut() {
+        for (v, r) in list.iter_mut().zip(&results) {
+            if let Some(o) = v.as_object_mut() {
+                let c = gearmesh_report::signatures_out::indicators_json(&r.dte_condition);
+                o.insert("dte_condition".into(), c);
+            }
+        }
+    }
     let summary = serde_json::json!({
         "model": cfg.model,
         "settings": cfg.settings,
@@ -224,7 +301,7 @@ fn run(
         "resonance_speeds": serde_json::to_value(&modal.resonance_speeds).map_err(internal)?,
         "mode_resonance_speeds_rpm": modal.mode_resonance_speeds_rpm,
         "iso6336_method_b": serde_json::to_value(iso).map_err(internal)?,
-        "speeds": serde_json::to_value(&results).map_err(internal)?,
+        "speeds": speeds,
     });
     let summary = convert::json_to_py(py, &summary)?
         .cast_into::<PyDict>()
@@ -241,10 +318,22 @@ fn run(
         contact_loss_fraction: arr(col(&|r| r.contact_loss_fraction)),
         steady: results.iter().map(|r| r.steady).collect(),
         history_speed_rpm: results[cfg.history_index].speed_rpm,
+        fm0: arr(col(&|r| r.dte_condition.fm0.unwrap_or(f64::NAN))),
+        fm4: arr(col(&|r| r.dte_condition.fm4.unwrap_or(f64::NAN))),
+        na4: arr(col(&|r| r.dte_condition.na4.unwrap_or(f64::NAN))),
+        sideband_level_pinion: arr(col(&|r| {
+            r.dte_condition.sideband_level_pinion.unwrap_or(f64::NAN)
+        })),
+        sideband_level_gear: arr(col(&|r| {
+            r.dte_condition.sideband_level_gear.unwrap_or(f64::NAN)
+        })),
         time_s: arr(hist.time_s),
-        dte: arr(hist.dte),
-        lste: arr(hist.quasi_static),
-        mesh_force: arr(hist.force),
+        dte_um: arr(um(&hist.dte)),
+        lste_um: arr(um(&hist.quasi_static)),
+        mesh_force_n: arr(hist.force),
+        dte_residual_um: arr(um(&hist.dte_residual)),
+        dte_difference_um: arr(um(&hist.dte_difference)),
+        bearings: cfg.model.bearings.is_some(),
         contact: hist
             .contact
             .iter()
@@ -253,6 +342,7 @@ fn run(
             .into_pyarray(py)
             .unbind(),
         summary: summary.unbind(),
+        results,
     })
 }
 

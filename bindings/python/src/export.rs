@@ -96,6 +96,21 @@ fn frame<'py>(
     Ok(pandas.getattr("DataFrame")?.call1((data,))?)
 }
 
+/// A pandas DataFrame of the rows `def` makes of `items` (the table a file would hold).
+pub fn rows_frame<'py, T, D: Rows<T>>(
+    py: Python<'py>,
+    def: &D,
+    items: &[T],
+    what: &'static str,
+) -> BindResult<Bound<'py, PyAny>> {
+    let columns = def.columns();
+    let mut chunk = Chunk::new(&columns);
+    for item in items {
+        def.rows(item, &mut chunk);
+    }
+    frame(py, &columns, chunk, what)
+}
+
 fn table_frame<'py, D: Rows<gearmesh::SweepPoint> + Sync>(
     py: Python<'py>,
     spec: &InputSpec,

@@ -59,9 +59,27 @@ def test_arrays_equal_the_cli_files(cli, tmp_path):
         )
     hist = read_csv(out / "dynamics.csv")
     assert res.history_speed_rpm == 15000.0
-    assert res.dte.shape == (len(hist),)
-    np.testing.assert_allclose(res.dte * 1e6, [float(r["dte_um"]) for r in hist], rtol=1e-9)
-    np.testing.assert_allclose(res.mesh_force, [float(r["mesh_force_n"]) for r in hist], rtol=1e-9, atol=1e-9)
+    assert res.dte_um.shape == (len(hist),)
+    np.testing.assert_allclose(res.dte_um, [float(r["dte_um"]) for r in hist], rtol=1e-9)
+    np.testing.assert_allclose(res.lste_um, [float(r["lste_um"]) for r in hist], rtol=1e-9)
+    np.testing.assert_allclose(res.mesh_force_n, [float(r["mesh_force_n"]) for r in hist], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(
+        res.dte_residual_um, [float(r["dte_residual_um"]) for r in hist], rtol=1e-9, atol=1e-12
+    )
+    # Every speed's spectra and sidebands: the CLI's tables, indexed by speed.
+    spectra = read_csv(out / "dynamics_spectra.csv")
+    df = res.spectra()
+    assert list(df.index.names) == ["speed_rpm", "order"]
+    assert len(df) == len(spectra)
+    np.testing.assert_allclose(
+        df["dte_amplitude_um"].to_numpy(), [float(r["dte_amplitude_um"]) for r in spectra], rtol=1e-9
+    )
+    side = read_csv(out / "dynamics_sidebands.csv")
+    assert len(res.sidebands()) == len(side)
+    for name in ["fm0", "sideband_level_pinion"]:
+        np.testing.assert_allclose(
+            getattr(res, name), [float(r[name]) for r in rows], rtol=1e-9, err_msg=name
+        )
     codes = {"drive": 1, "separated": 0, "back": -1}
     assert res.contact.tolist() == [codes[r["contact"]] for r in hist]
 
@@ -126,4 +144,4 @@ def test_chunks_keep_the_continuation_and_the_history(cli, tmp_path):
     )
     assert res.history_speed_rpm == 17000.0
     hist = read_csv(out / "dynamics.csv")
-    np.testing.assert_allclose(res.dte * 1e6, [float(r["dte_um"]) for r in hist], rtol=1e-9)
+    np.testing.assert_allclose(res.dte_um, [float(r["dte_um"]) for r in hist], rtol=1e-9)

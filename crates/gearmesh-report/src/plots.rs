@@ -539,6 +539,71 @@ fn thin(
     out
 }
 
+/// Pixel columns a trace is decimated to (about the plot area's width at 1× scale).
+pub(crate) const TRACE_COLUMNS: usize = 700;
+
+/// How a trace is drawn: a line through its points, or (denser than two points per pixel
+/// column) the band between the smallest and largest value in each column.
+pub(crate) enum TraceShape {
+    /// The points, thinned.
+    Line(Vec<(f64, f64)>),
+    /// A closed polygon: the column maxima left to right, then the minima back.
+    Band(Vec<(f64, f64)>),
+}
+
+/// The shape of the trace (`angle`, `value`) with each point standing for the range
+/// `range[i]` of the positions it was kept for (min/max decimation: no extreme is lost),
+/// every value scaled by `1/scale` and clamped to the axes `y` (nothing is drawn outside them).
+pub(crate) fn trace_shape(
+    angle: &[f64],
+    value: &[f64],
+    range: Option<&[(f64, f64)]>,
+    scale: f64,
+    x: (f64, f64),
+    y: (f64, f64),
+) -> TraceShape {
+    let clamp = |v: f64| (v / scale).clamp(y.0, y.1);
+    if angle.len() <= 2 * TRACE_COLUMNS {
+        let pts = angle.iter().zip(value).map(|(&a, &v)| (a, clamp(v)));
+        return TraceShape::Line(thin(pts, x, y));
+    }
+    let width = (x.1 - x.0) / TRACE_COLUMNS as f64;
+    let mut cols = vec![(f64::INFINITY, f64::NEG_INFINITY); TRACE_COLUMNS];
+    for (i, (&a, &v)) in angle.iter().zip(value).enumerate() {
+        let (lo, hi) = range.and_then(|r| r.get(i)).copied().unwrap_or((v, v));
+        let c = (((a - x.0) / width).floor().max(0.0) as usize).min(TRACE_COLUMNS - 1);
+        cols[c] = (cols[c].0.min(lo), cols[c].1.max(hi));
+    }
+    let filled: Vec<(f64, (f64, f64))> = cols
+        .into_iter()
+        .enumerate()
+        .filter(|(_, c)| c.0 <= c.1)
+        .map(|(k, c)| (x.0 + (k as f64 + 0.5) * width, c))
+        .collect();
+    let upper = filled.iter().map(|&(a, c)| (a, clamp(c.1)));
+    let lower = filled.iter().rev().map(|&(a, c)| (a, clamp(c.0)));
+    TraceShape::Band(upper.chain(lower).collect())
+}
+
+/// Draws a trace shape in `style`'s colour (a band filled, a line stroked).
+pub(crate) fn draw_trace<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    shape: TraceShape,
+    style: ShapeStyle,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    match shape {
+        TraceShape::Line(pts) => chart.draw_series(LineSeries::new(pts, style)),
+        TraceShape::Band(poly) => {
+            chart.draw_series(std::iter::once(Polygon::new(poly, style.color.filled())))
+        }
+    }
+    .map_err(err)?;
+    Ok(())
+}
+
 fn min_max<'a>(it: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     it.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
         (a.min(v), b.max(v))
@@ -726,6 +791,15 @@ fn tick(v: f64, decimals: usize) -> String {
 }
 
 /// Shortest decimal label for an axis value.
+/// `v` with four significant digits (`6.234e7`, `4.112`).
+pub(crate) fn trim_sig(v: f64) -> String {
+    if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
+        format!("{v:.3e}")
+    } else {
+        format!("{}", (v * 1e4).round() / 1e4)
+    }
+}
+
 pub(crate) fn trim(v: f64) -> String {
     let s = format!("{v:.3}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
@@ -971,15 +1045,9 @@ where
     }
     for (i, v) in vs.iter().enumerate() {
         let c = colour(i, vs.len());
-        let pts = v
-            .trace
-            .angle_deg
-            .iter()
-            .zip(&v.trace.k_mesh)
-            .map(|(&a, &k)| (a, k / scale));
-        chart
-            .draw_series(LineSeries::new(thin(pts, x, y), line_style(c, 3)))
-            .map_err(err)?;
+        let t = &v.trace;
+        let shape = trace_shape(&t.angle_deg, &t.k_mesh, Some(&t.k_mesh_range), scale, x, y);
+        draw_trace(&mut chart, shape, line_style(c, 3))?;
         let label = if vs.len() == 1 {
             "K_mesh".to_string()
         } else {
@@ -1046,16 +1114,8 @@ where
     for (i, v) in vs.iter().enumerate() {
         let c = colour(i, vs.len());
         let t = &v.trace;
-        chart
-            .draw_series(LineSeries::new(
-                thin(
-                    t.angle_deg.iter().zip(&t.lste_um).map(|(&a, &e)| (a, e)),
-                    x,
-                    y,
-                ),
-                line_style(c, 3),
-            ))
-            .map_err(err)?;
+        let shape = trace_shape(&t.angle_deg, &t.lste_um, Some(&t.lste_um_range), 1.0, x, y);
+        draw_trace(&mut chart, shape, line_style(c, 3))?;
         let prefix = if vs.len() == 1 {
             String::new()
         } else {
@@ -1078,18 +1138,14 @@ where
         } else {
             "NSTE".to_string()
         };
-        chart
-            .draw_series(DashedLineSeries::new(
-                thin(
-                    t.angle_deg.iter().zip(&t.nste_um).map(|(&a, &e)| (a, e)),
-                    x,
-                    y,
-                ),
-                pu(10),
-                pu(7),
-                line_style(nc, 2),
-            ))
-            .map_err(err)?;
+        match trace_shape(&t.angle_deg, &t.nste_um, Some(&t.nste_um_range), 1.0, x, y) {
+            TraceShape::Line(pts) => {
+                chart
+                    .draw_series(DashedLineSeries::new(pts, pu(10), pu(7), line_style(nc, 2)))
+                    .map_err(err)?;
+            }
+            band => draw_trace(&mut chart, band, line_style(RGBColor(170, 170, 170), 2))?,
+        }
         entries.push((label, Mark::Dashed(line_style(nc, 2), px(7))));
     }
     frame(&mut chart, x, y)?;

@@ -35,6 +35,36 @@ pub struct Samples {
     pub before_entry_share: Vec<f64>,
     /// Load share of the leaving pair's tip-corner contact after E.
     pub after_exit_share: Vec<f64>,
+    /// Smallest and largest K_mesh (N/m) of the positions each kept one stands for (the
+    /// positions since the previous kept one): the min/max decimation of the figures.
+    pub k_mesh_range: Vec<(f64, f64)>,
+    /// The same of the NSTE (µm).
+    pub nste_um_range: Vec<(f64, f64)>,
+    /// The same of the LSTE (µm).
+    pub lste_um_range: Vec<(f64, f64)>,
+}
+
+/// Running smallest and largest values of K_mesh, NSTE and LSTE since the last kept position.
+#[derive(Debug, Clone, Copy)]
+struct Bucket([(f64, f64); 3]);
+
+impl Default for Bucket {
+    fn default() -> Self {
+        Self([(f64::INFINITY, f64::NEG_INFINITY); 3])
+    }
+}
+
+impl Bucket {
+    fn add(&mut self, p: &SweepPoint) {
+        let r = &p.result;
+        for (b, v) in self
+            .0
+            .iter_mut()
+            .zip([r.k_mesh, r.nste * 1e6, r.lste * 1e6])
+        {
+            *b = (b.0.min(v), b.1.max(v));
+        }
+    }
 }
 
 /// Load shares of the contacts on the path, the pair that entered last first.
@@ -51,6 +81,12 @@ impl Samples {
             stride: stride.max(1),
             ..Self::default()
         }
+    }
+
+    fn push_range(&mut self, b: &Bucket) {
+        self.k_mesh_range.push(b.0[0]);
+        self.nste_um_range.push(b.0[1]);
+        self.lste_um_range.push(b.0[2]);
     }
 
     fn push(&mut self, angle_deg: f64, p: &SweepPoint) {
@@ -337,6 +373,7 @@ struct Keep<F> {
     n: usize,
     ppc: usize,
     trace: Samples,
+    bucket: Bucket,
     cycle: Samples,
     span: Option<SpanSeries>,
     pattern: Option<ContactPattern>,
@@ -366,6 +403,7 @@ impl<F> Keep<F> {
             n,
             ppc,
             trace: Samples::with_stride(n.div_ceil(MAX_TRACE_POINTS)),
+            bucket: Bucket::default(),
             cycle: Samples::with_stride(ppc.div_ceil(MAX_CYCLE_SAMPLES)),
             span,
             pattern: sliced.then(|| ContactPattern::new(a)),
@@ -383,8 +421,11 @@ impl<F: FnMut(&SweepPoint) -> anyhow::Result<()>> gearmesh::Sink for Keep<F> {
     fn position(&mut self, p: &SweepPoint) -> Result<gearmesh::Flow, Stop> {
         check_finite(p).map_err(Stop::Sink)?;
         let i = p.index;
+        self.bucket.add(p);
         if i.is_multiple_of(self.trace.stride) || i + 1 == self.n {
             self.trace.push(p.theta.to_degrees(), p);
+            self.trace.push_range(&self.bucket);
+            self.bucket = Bucket::default();
         }
         if i < self.ppc && i.is_multiple_of(self.cycle.stride) {
             self.cycle.push(p.result.theta_loc.to_degrees(), p);

@@ -131,7 +131,7 @@ def _result_from_state(state: Dict[str, Any]) -> Result: ...
 
 class Dynamics:
     """A dynamic run: per-speed arrays of shape (S,) and the time history, shape (T,), of the
-    speed ``history_speed_rpm`` (SI units unless the name says otherwise)."""
+    speed ``history_speed_rpm``; every name carries its unit."""
 
     speed_rpm: npt.NDArray[np.float64]
     """Pinion speeds (rpm)."""
@@ -153,18 +153,36 @@ class Dynamics:
     """Whether each speed reached the steady state before the cap."""
     history_speed_rpm: float
     """The speed of the time history (rpm)."""
+    fm0: npt.NDArray[np.float64]
+    """FM0 of each speed's DTE: peak-to-peak over the sum of the mesh-harmonic amplitudes."""
+    fm4: npt.NDArray[np.float64]
+    """FM4: kurtosis of the DTE's difference signal (NaN without a residual)."""
+    na4: npt.NDArray[np.float64]
+    """NA4: kurtosis of the DTE's residual signal (NaN without a residual)."""
+    sideband_level_pinion: npt.NDArray[np.float64]
+    """Sum of the pinion-rate sidebands f_m ± k f_r (k ≤ 10) over the amplitude at f_m."""
+    sideband_level_gear: npt.NDArray[np.float64]
+    """The same for the gear-rate sidebands."""
     time_s: npt.NDArray[np.float64]
     """Time in the recorded steady state (s)."""
-    dte: npt.NDArray[np.float64]
-    """Dynamic transmission error (m)."""
-    lste: npt.NDArray[np.float64]
-    """Quasi-static LSTE at the same angles (m)."""
-    mesh_force: npt.NDArray[np.float64]
+    dte_um: npt.NDArray[np.float64]
+    """Dynamic transmission error (µm)."""
+    lste_um: npt.NDArray[np.float64]
+    """Quasi-static LSTE at the same angles (µm)."""
+    mesh_force_n: npt.NDArray[np.float64]
     """Dynamic mesh force (N)."""
+    dte_residual_um: npt.NDArray[np.float64]
+    """The DTE's residual signal (mesh harmonics and shaft orders 1, 2 removed; µm)."""
+    dte_difference_um: npt.NDArray[np.float64]
+    """The DTE's difference signal (first-order sidebands removed too; µm)."""
     contact: npt.NDArray[np.int8]
     """Contact state: 1 drive side, 0 separated, -1 back side."""
     summary: Dict[str, Any]
     """Model, natural frequencies, resonance speeds, ISO 6336-1 facts, per-speed results."""
+    def spectra(self) -> Any:
+        """Every speed's order spectra (pandas DataFrame indexed by speed_rpm, order)."""
+    def sidebands(self) -> Any:
+        """Every speed's sidebands (pandas DataFrame indexed by speed_rpm, shaft, mesh_harmonic, sideband)."""
 
 def dynamics(
     config: Config = None, speed_rpm: Union[float, Sequence[float], None] = None

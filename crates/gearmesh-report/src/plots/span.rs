@@ -9,8 +9,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    axes, colour, draw_legend, err, exponent, frame, line_style, page, save, superscript,
-    with_legend, Entries, Figure, FigureSet, Mark,
+    axes, colour, draw_legend, err, frame, line_style, page, save, with_legend, Entries, Figure,
+    FigureSet, Mark,
 };
 
 /// File name (without extension) of the span-spectrum figure.
@@ -18,6 +18,8 @@ pub const SPAN_FIGURE: &str = "fig_i_span_spectrum";
 
 /// Mesh orders shown: 2.5 mesh orders, so the first two mesh harmonics with their sidebands.
 const SHOWN_MESH_ORDERS: f64 = 2.5;
+/// Lowest level of the span spectra (dB re each panel's largest line).
+pub const SPAN_FLOOR_DB: f64 = -80.0;
 
 struct SpanFigure<'a> {
     set: &'a FigureSet<'a>,
@@ -44,6 +46,8 @@ impl Figure for SpanFigure<'_> {
         let _ = (w, h);
         let (zp, zg) = v0.teeth;
         for (idx, area) in rows.iter().enumerate() {
+            // Room above each panel so its axis label clears the subtitle.
+            let area = &area.margin(super::pu(16), 0, 0, 0);
             let signal = idx / 2; // 0: K_mesh, 1: LSTE
             let per_gear = idx % 2 == 1;
             let z = if per_gear { zg } else { zp };
@@ -86,25 +90,23 @@ impl Figure for SpanFigure<'_> {
             let hi = spectra
                 .iter()
                 .flat_map(|(_, c)| c.iter().map(|p| p.1))
-                .fold(0.0, f64::max);
-            let (scale, e) = if signal == 0 {
-                let e = exponent(hi);
-                (10f64.powi(e), e)
+                .fold(0.0, f64::max)
+                .max(f64::MIN_POSITIVE);
+            // Decibels re the panel's largest line: a fault's once-per-revolution comb sits
+            // 30–60 dB below the mesh order, invisible on a linear axis.
+            let db = |a: f64| (20.0 * (a / hi).log10()).max(SPAN_FLOOR_DB);
+            let y = (SPAN_FLOOR_DB, 8.0);
+            let (y_desc, reference) = if signal == 0 {
+                ("K_mesh (dB)", format!("0 dB = {} N/m", super::trim_sig(hi)))
             } else {
-                (1.0, 0)
-            };
-            let y = (0.0, (hi / scale).max(1e-12) * 1.25);
-            let y_desc = if signal == 0 {
-                format!("K_mesh amplitude (10{} N/m)", superscript(e))
-            } else {
-                "LSTE amplitude (µm)".to_string()
+                ("LSTE (dB)", format!("0 dB = {} µm", super::trim_sig(hi)))
             };
             let x_desc = if per_gear {
-                format!("order per gear revolution (mesh order z_g = {zg})")
+                format!("order of the gear (mesh order z_g = {zg})")
             } else {
-                format!("order per pinion revolution (mesh order z_p = {zp})")
+                format!("order of the pinion (mesh order z_p = {zp})")
             };
-            let decimals = if y.1 < 0.1 { 3 } else { 2 };
+            let decimals = 0;
             let n = set.variants.len();
             let (plot, side) = if n > 1 {
                 let (p, s) = with_legend(area);
@@ -112,13 +114,20 @@ impl Figure for SpanFigure<'_> {
             } else {
                 (area.clone(), None)
             };
-            let mut chart = axes(&plot, (0.0, x_max), y, &x_desc, &y_desc, decimals)?;
+            let mut chart = axes(&plot, (0.0, x_max), y, &x_desc, y_desc, decimals)?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    reference,
+                    (0.62 * x_max, 5.0),
+                    (super::FAMILY, super::pf(18.0)).into_font(),
+                )))
+                .map_err(err)?;
             let mut entries: Entries = Vec::new();
             for (i, comps) in &spectra {
                 let c = colour(*i, n);
                 chart
-                    .draw_series(comps.iter().map(|&(o, a)| {
-                        PathElement::new(vec![(o, 0.0), (o, a / scale)], line_style(c, 2))
+                    .draw_series(comps.iter().filter(|p| p.1 > 0.0).map(|&(o, a)| {
+                        PathElement::new(vec![(o, SPAN_FLOOR_DB), (o, db(a))], line_style(c, 2))
                     }))
                     .map_err(err)?;
                 entries.push((

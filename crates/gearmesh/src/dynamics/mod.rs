@@ -538,9 +538,7 @@ fn settle(run: &Run, settings: &Settings, mut state: State) -> Result<Settled, D
 /// uniformly over the whole record (so its Fourier bins are exact orders).
 fn record_stride(total: usize) -> usize {
     let lo = total.div_ceil(MAX_HISTORY).max(1);
-    (lo..=total)
-        .find(|s| total % s == 0)
-        .unwrap_or(lo)
+    (lo..=total).find(|s| total % s == 0).unwrap_or(lo)
 }
 
 /// What the recorded periods gave: running extremes and sums, and the kept samples.
