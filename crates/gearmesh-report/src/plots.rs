@@ -294,6 +294,9 @@ where
             )
         }))
         .map_err(err)?;
+    // The legend names the unit only when it is short (`µm`); a scaled unit (`10⁸ N/m`) is on
+    // the axis, and would overflow the legend's column.
+    let unit = if unit.chars().count() <= 3 { unit } else { "" };
     // p5 dashed blue, median solid red, p95 dotted (short dashes) orange.
     for (p, label, style, dash) in [
         (
@@ -949,7 +952,7 @@ where
         .map(|v| (v.trace.angle_deg.clone(), v.trace.loaded.clone()))
         .collect();
     if !shared_zones(&traces, x.1) {
-        return Ok(());
+        return variant_zone_strips(chart, set, x, y, entries);
     }
     let t = &vs[0].trace;
     shade(
@@ -961,6 +964,35 @@ where
         zone_note(set),
         entries,
     )
+}
+
+/// Zones that differ between variants: a strip per variant along the bottom of the plot, in
+/// the variant's colour, over its positions with two or more loaded pairs.
+fn variant_zone_strips<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    set: &FigureSet,
+    x: (f64, f64),
+    y: (f64, f64),
+    entries: &mut Entries,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let vs = set.variants;
+    let h = 0.025 * (y.1 - y.0);
+    for (i, v) in vs.iter().enumerate() {
+        let z = zones(&v.trace.angle_deg, &v.trace.loaded, 2, x.1);
+        let (b0, b1) = (y.0 + i as f64 * h, y.0 + (i + 1) as f64 * h);
+        let c = colour(i, vs.len()).mix(0.45);
+        chart
+            .draw_series(
+                z.into_iter()
+                    .map(|(a, b)| Rectangle::new([(a.max(x.0), b0), (b.min(x.1), b1)], c.filled())),
+            )
+            .map_err(err)?;
+    }
+    entries.push(("2+ pairs: strips".to_string(), Mark::Patch(ZONE3)));
+    Ok(())
 }
 
 fn shared_zones(series: &[(Vec<f64>, Vec<u8>)], end: f64) -> bool {
@@ -1426,13 +1458,6 @@ where
 {
     let vs = set.variants;
     let n = vs.len();
-    let offset = |i: usize| -> f64 {
-        if n == 1 {
-            0.0
-        } else {
-            (i as f64 / (n - 1) as f64 - 0.5) * 0.5 * zp as f64
-        }
-    };
     let (area, side) = with_legend(whole);
     let area = &area;
     let mut entries = Entries::new();
@@ -1480,30 +1505,42 @@ where
                 )
         }))
         .map_err(err)?;
-    for (i, (k, l)) in spectra.iter().enumerate() {
-        let c = colour(i, n);
-        let c = if n == 1 && panel == 1 {
+    // Every variant's stem on its exact order, the tallest drawn first so that each shorter
+    // one (and every dot) stays visible in front of it.
+    let colour_of = |i: usize| {
+        if n == 1 && panel == 1 {
             RGBColor(0, 114, 178)
         } else {
-            c
-        };
-        let orders = if panel == 0 { k } else { l };
-        let dx = offset(i);
-        chart
-            .draw_series(orders.iter().map(|o| {
-                let xo = f64::from(o.order) + dx;
-                PathElement::new(vec![(xo, 0.0), (xo, o.amplitude / scale)], line_style(c, 4))
-            }))
-            .map_err(err)?;
-        chart
-            .draw_series(orders.iter().map(|o| {
-                Circle::new(
-                    (f64::from(o.order) + dx, o.amplitude / scale),
-                    pu(7),
-                    c.filled(),
-                )
-            }))
-            .map_err(err)?;
+            colour(i, n)
+        }
+    };
+    let mut stems: Vec<(f64, f64, RGBColor)> = spectra
+        .iter()
+        .enumerate()
+        .flat_map(|(i, (k, l))| {
+            let orders = if panel == 0 { k } else { l };
+            orders
+                .iter()
+                .map(move |o| (f64::from(o.order), o.amplitude / scale, colour_of(i)))
+        })
+        .collect();
+    stems.sort_by(|a, b| b.1.total_cmp(&a.1));
+    chart
+        .draw_series(
+            stems
+                .iter()
+                .map(|&(o, a, c)| PathElement::new(vec![(o, 0.0), (o, a)], line_style(c, 4))),
+        )
+        .map_err(err)?;
+    chart
+        .draw_series(
+            stems
+                .iter()
+                .map(|&(o, a, c)| Circle::new((o, a), pu(7), c.filled())),
+        )
+        .map_err(err)?;
+    for i in 0..spectra.len() {
+        let c = colour_of(i);
         if n > 1 && panel == 0 {
             entries.push((variant_label(set, &vs[i]), Mark::Dot(c)));
         } else if n == 1 {

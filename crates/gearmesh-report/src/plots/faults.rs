@@ -55,7 +55,8 @@ impl Figure for FaultsFigure<'_> {
             // stay inside the plot at the steep flanks).
             let lo = if idx == 0 { lo } else { lo.min(0.0) };
             let y = padded(lo / scale, hi / scale, 0.08);
-            let y = headroom(y, hi / scale, 6);
+            // A half-height panel: room for its three legend entries above the curves.
+            let y = headroom(y, hi / scale, 10);
             let mut chart = axes(area, x, y, "Pinion angle θ (°)", &y_desc, 2)?;
             let z = zones(&f.angle_deg, &passes, 1, x.1);
             if !z.is_empty() {
