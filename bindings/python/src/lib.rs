@@ -157,14 +157,16 @@ impl RunResult {
 
 #[pymethods]
 impl RunResult {
-    /// The warnings of the run (messages), as the CLI prints them after `warning:`.
+    /// The warnings of the run, as the CLI prints them after `warning:`: each a
+    /// `gearmesh.RunWarning` (a str, the message) with the `code` of summary.json.
     #[getter]
-    fn warnings(&self, py: Python<'_>) -> PyResult<Vec<String>> {
+    fn warnings<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+        let class = py.import("gearmesh._warnings")?.getattr("RunWarning")?;
         let list = self.summary.bind(py).get_item("warnings")?;
         let mut out = Vec::new();
         if let Some(list) = list {
             for w in list.cast::<PyList>()?.iter() {
-                out.push(w.get_item("message")?.extract()?);
+                out.push(class.call1((w.get_item("message")?, w.get_item("code")?))?);
             }
         }
         Ok(out)
@@ -266,8 +268,9 @@ impl GearPair {
         });
         let cat = py.get_type::<GearmeshWarning>();
         for w in prepared.warnings() {
-            let msg = std::ffi::CString::new(w.message.replace('\0', " "))
-                .map_err(|e| BindError::Internal(e.to_string()))?;
+            let msg =
+                std::ffi::CString::new(format!("[{}] {}", w.code, w.message).replace('\0', " "))
+                    .map_err(|e| BindError::Internal(e.to_string()))?;
             PyErr::warn(py, &cat, &msg, 2)?;
         }
         Ok(Self {

@@ -43,3 +43,15 @@ def test_plot_example_writes_a_png(tmp_path):
     res = module["main"](str(out))
     assert out.stat().st_size > 10_000
     assert res.summary["positions"] == 360
+
+
+def test_readme_dask_example_is_a_script_with_a_main_guard():
+    # Regression (issue 28): the Dask snippet failed as a script (Dask's worker processes import
+    # the main module, which then started a client of its own). It must compile, define main()
+    # and start nothing when imported.
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    block = next(b for b in re.findall(r"```python\n(.*?)```", text, flags=re.S) if "dask" in b)
+    assert 'if __name__ == "__main__":' in block
+    scope = {"__name__": "imported_by_a_worker"}
+    exec(compile(block, "README.md", "exec"), scope)   # imports only; no client is started
+    assert callable(scope["main"])

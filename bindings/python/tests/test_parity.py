@@ -5,6 +5,7 @@ threads and a Dask LocalCluster) equal to single runs in input order."""
 import json
 import pickle
 import subprocess
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -187,3 +188,40 @@ def test_run_many_keeps_results_on_a_dask_cluster_too():
     assert [f.index for f in got.failures] == [1]
     assert "pinion.teeth" in got[1].message
     assert len(got.results) == 4
+
+def _warned_designs(deviated_file, n):
+    """`n` copies of the deviated case (outside the fillet-foundation fit on purpose)."""
+    text = deviated_file.read_text(encoding="utf-8")
+    return [text] * n
+
+
+def test_warnings_carry_their_codes_and_a_batch_warns_once_per_warning(deviated_file):
+    # Regression (issue 28): warnings were bare strings, and a batch repeated the same fit-range
+    # warning once per design. Each warning is now a str with the code of summary.json, and a
+    # batch of 4 raises each distinct warning once, counted ("4 designs of 4").
+    res = gearmesh.run(deviated_file)
+    codes = [w["code"] for w in res.summary["warnings"]]
+    assert [w.code for w in res.warnings] == codes and codes
+    assert all(isinstance(w, gearmesh.RunWarning) and isinstance(w, str) for w in res.warnings)
+    assert pickle.loads(pickle.dumps(res)).warnings[0].code == codes[0]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        batch = gearmesh.run_many(_warned_designs(deviated_file, 4))
+    mine = [c for c in caught if issubclass(c.category, gearmesh.GearmeshWarning)]
+    assert len(mine) == len(set(zip(codes, res.warnings))), [str(c.message) for c in mine]
+    assert all("(4 designs) of 4" in str(c.message) for c in mine)
+    assert all(f"[{w.code}]" in str(c.message) for w, c in zip(batch.warnings, mine))
+    assert [w.count for w in batch.warnings] == [4] * len(batch.warnings)
+    assert batch.warnings[0].designs == [0, 1, 2, 3]
+
+
+def test_a_dask_batch_raises_its_warnings_on_the_client(deviated_file):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            batch = gearmesh.run_many(_warned_designs(deviated_file, 3), client=client)
+    mine = [c for c in caught if issubclass(c.category, gearmesh.GearmeshWarning)]
+    assert mine and all("(3 designs) of 3" in str(c.message) for c in mine)
+    assert batch.warnings[0].code == batch[0].warnings[0].code

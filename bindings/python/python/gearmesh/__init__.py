@@ -1,9 +1,10 @@
-"""gearmesh: spur-gear mesh excitations from Python.
+"""gearmesh: gear mesh excitations (spur, helical, internal) from Python.
 
 Time-varying mesh stiffness, unloaded and loaded static transmission error (NSTE, LSTE) and
 load sharing over the mesh cycle, by the analytical model of Chen, Zhou, Zhai & Wang
 (Mech. Mach. Theory 149, 2020, 103838), computed by the Rust engine of the ``gearmesh``
-command and returned as numpy arrays (SI units: m, N, N/m; angles in degrees).
+command and returned as numpy arrays (a ``Result``'s arrays in SI units: m, N, N/m, angles in
+degrees; its DataFrames and every other name carry their unit: ``lste_um``, ``dte_um``).
 
 >>> import gearmesh
 >>> res = gearmesh.run()                       # the built-in default case
@@ -40,6 +41,7 @@ from ._gearmesh import run as _run
 from ._many import BatchResult, DesignFailure, run_many
 from ._study import StudyResult, ToleranceResult, wrap as _wrap
 from ._unit import RexsImport, UnitResult, import_rexs, run_unit
+from ._warnings import BatchWarning, RunWarning
 
 
 def run(config: Any = None) -> Union[Result, StudyResult, ToleranceResult]:
@@ -52,11 +54,13 @@ def run(config: Any = None) -> Union[Result, StudyResult, ToleranceResult]:
 
 __all__ = [
     "BatchResult",
+    "BatchWarning",
     "DesignFailure",
     "Dynamics",
     "GearPair",
     "GearmeshWarning",
     "Result",
+    "RunWarning",
     "RexsImport",
     "StudyResult",
     "ToleranceResult",

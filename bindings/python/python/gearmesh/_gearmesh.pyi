@@ -62,7 +62,8 @@ class Result:
         torque, force, settings, geometry, warnings, input, version)."""
     @property
     def warnings(self) -> List[str]:
-        """The warning messages of the run."""
+        """The warnings of the run: each a ``gearmesh.RunWarning`` (a str, the message) with its
+        ``code`` as in summary.json."""
     def to_pandas(self) -> Any:
         """The CLI's mesh.csv as a pandas.DataFrame (columns with units: angle_deg,
         k_mesh_n_per_m, nste_um, lste_um, loaded_pairs, s{k}_mm, f{k}_n, lsr{k}; NaN outside

@@ -18,6 +18,8 @@ import warnings
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Iterable, List, Optional, Tuple
 
+from ._warnings import BatchWarning, collect
+
 
 class DesignFailure:
     """A design of a :func:`run_many` batch that failed: its ``index`` in ``configs``, the
@@ -53,6 +55,12 @@ class BatchResult(list):
     @property
     def results(self) -> List[Any]:
         return [r for r in self if not isinstance(r, DesignFailure)]
+
+    @property
+    def warnings(self) -> List[BatchWarning]:
+        """Every distinct warning of the batch once, with its code and how many designs gave
+        it (``count``, ``designs``)."""
+        return collect(r if not isinstance(r, DesignFailure) else None for r in self)
 
     def summary(self, most: int = 10) -> str:
         fails = self.failures
@@ -94,6 +102,10 @@ def run_many(
     cluster (give paths only when every worker sees the same files; dicts and TOML text travel
     with the task). ``workers``: threads without a client (default: the CPU count).
 
+    Every distinct warning of the designs is raised once as a ``GearmeshWarning`` (its code,
+    message and the number of designs that gave it; ``BatchResult.warnings`` lists them), on
+    the caller's side also for a Dask batch.
+
     ``on_error``: ``"collect"`` (default) keeps each failing design as a :class:`DesignFailure`
     at its index and warns once with the summary of the failures (``RuntimeWarning``);
     ``"raise"`` raises the first failure by index, its message starting ``design K of N:``,
@@ -111,6 +123,12 @@ def run_many(
         with ThreadPoolExecutor(max_workers=max(1, min(n, len(configs) or 1))) as pool:
             outcomes = list(pool.map(_run_one, configs))
     batch = BatchResult(r if ok else DesignFailure(i, r) for i, (ok, r) in enumerate(outcomes))
+    # The designs' warnings, raised here on the caller's side (for a Dask batch: on the client,
+    # after the gather), once per distinct warning with the number of designs that gave it.
+    from . import GearmeshWarning
+
+    for w in batch.warnings:
+        warnings.warn(f"{w} of {len(batch)}", GearmeshWarning, stacklevel=2)
     if batch.failures:
         if on_error == "raise":
             batch.raise_first()

@@ -41,7 +41,8 @@ class StudyResult:
 
     @property
     def warnings(self) -> List[str]:
-        """Every distinct warning of the variants, in order."""
+        """Every distinct warning of the variants, in order (each a ``RunWarning``: a str with
+        its ``code``)."""
         out: List[str] = []
         for r in self.variants:
             for w in r.warnings:
