@@ -129,12 +129,17 @@ pub fn mesh_frame<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'p
     let def = MeshTable {
         pair_columns: gearmesh_report::export::pair_columns(&analysis),
     };
-    table_frame(py, spec, def, "Result.to_pandas()")
+    let df = table_frame(py, spec, def, "Result.to_pandas()")?;
+    Ok(df.call_method1("set_index", ("angle_deg",))?)
 }
+
+/// The index of `Result.components`: one row per position, contact and slice.
+pub const COMPONENTS_INDEX: [&str; 3] = ["angle_deg", "pair", "slice"];
 
 /// `Result.components`: the `components.csv` table.
 pub fn components_frame<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'py, PyAny>> {
-    table_frame(py, spec, ComponentsTable, "Result.components")
+    let df = table_frame(py, spec, ComponentsTable, "Result.components")?;
+    Ok(df.call_method1("set_index", (COMPONENTS_INDEX.to_vec(),))?)
 }
 
 /// `Result.fourier(n)`: the variant entry of `fourier.json` with the document's definitions.

@@ -155,8 +155,48 @@ impl RunResult {
     }
 }
 
+/// `a` × `factor` as a new array (a unit conversion of an SI array).
+fn scaled<'py, D: numpy::ndarray::Dimension>(
+    py: Python<'py>,
+    a: &Py<numpy::PyArray<f64, D>>,
+    factor: f64,
+) -> Bound<'py, numpy::PyArray<f64, D>> {
+    use numpy::PyArrayMethods;
+    (a.bind(py).to_owned_array() * factor).into_pyarray(py)
+}
+
 #[pymethods]
 impl RunResult {
+    /// K_mesh (N/m), shape (N,): `k_mesh` under the name with its unit.
+    #[getter]
+    fn k_mesh_n_per_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        scaled(py, &self.k_mesh, 1.0)
+    }
+
+    /// NSTE (µm), shape (N,).
+    #[getter]
+    fn nste_um<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        scaled(py, &self.nste, 1e6)
+    }
+
+    /// LSTE (µm), shape (N,).
+    #[getter]
+    fn lste_um<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        scaled(py, &self.lste, 1e6)
+    }
+
+    /// Contact force of each pair (N), shape (N, P).
+    #[getter]
+    fn force_n<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        scaled(py, &self.force, 1.0)
+    }
+
+    /// Position of each pair on the line of action (mm from N1), shape (N, P).
+    #[getter]
+    fn s_mm<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        scaled(py, &self.s, 1e3)
+    }
+
     /// The warnings of the run, as the CLI prints them after `warning:`: each a
     /// `gearmesh.RunWarning` (a str, the message) with the `code` of summary.json.
     #[getter]
@@ -254,7 +294,8 @@ pub struct GearPair {
 }
 
 impl GearPair {
-    fn build(py: Python<'_>, config: Option<&Bound<'_, PyAny>>) -> BindResult<Self> {
+    /// The prepared pair of `config`; its warnings raised as `GearmeshWarning`s when `warn`.
+    fn build(py: Python<'_>, config: Option<&Bound<'_, PyAny>>, warn: bool) -> BindResult<Self> {
         let spec = config::spec(config::source(config)?)?;
         let analysis = config::analysis(&spec)?;
         let (prepared, deviations) = py.detach(|| {
@@ -267,7 +308,7 @@ impl GearPair {
             )
         });
         let cat = py.get_type::<GearmeshWarning>();
-        for w in prepared.warnings() {
+        for w in prepared.warnings().iter().filter(|_| warn) {
             let msg =
                 std::ffi::CString::new(format!("[{}] {}", w.code, w.message).replace('\0', " "))
                     .map_err(|e| BindError::Internal(e.to_string()))?;
@@ -328,7 +369,7 @@ impl GearPair {
     #[new]
     #[pyo3(signature = (config=None))]
     fn py_new(py: Python<'_>, config: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
-        Ok(Self::build(py, config)?)
+        Ok(Self::build(py, config, true)?)
     }
 
     /// The geometry of the pair (mm, degrees), as in the CLI's summary.json.
@@ -471,16 +512,21 @@ fn default_config(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 }
 
 /// Solves the sweep of `config` (dict, TOML string, path, or None for the default case), as
-/// `gearmesh run` does.
+/// `gearmesh run` does; its warnings are raised as `GearmeshWarning`s unless `warn` is false
+/// (`run_many` raises each distinct warning of a batch once instead).
 #[pyfunction]
-#[pyo3(signature = (config=None))]
-fn run<'py>(py: Python<'py>, config: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+#[pyo3(signature = (config=None, warn=true))]
+fn run<'py>(
+    py: Python<'py>,
+    config: Option<&Bound<'py, PyAny>>,
+    warn: bool,
+) -> PyResult<Bound<'py, PyAny>> {
     // A [study] or [tolerance] table is run, never ignored (study.rs).
     let spec = config::spec(config::source(config)?)?;
     if let Some(study) = study::run_if_study(py, &spec)? {
         return Ok(study.into_any());
     }
-    let pair = GearPair::build(py, config)?;
+    let pair = GearPair::build(py, config, warn)?;
     Ok(Bound::new(py, pair.solve_impl(py, None, None)?)?.into_any())
 }
 

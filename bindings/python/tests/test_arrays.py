@@ -80,8 +80,10 @@ def test_to_pandas(res):
     df = res.to_pandas()
     assert isinstance(df, pd.DataFrame)
     # The CLI's mesh.csv columns, units in the names.
+    assert df.index.name == "angle_deg"
+    np.testing.assert_array_equal(df.index.to_numpy(), res.angle_deg)
     assert list(df.columns) == [
-        "angle_deg", "k_mesh_n_per_m", "nste_um", "lste_um", "loaded_pairs", "face_load_factor",
+        "k_mesh_n_per_m", "nste_um", "lste_um", "loaded_pairs", "face_load_factor",
         "k_h_beta",
         "s1_mm", "f1_n", "lsr1", "s2_mm", "f2_n", "lsr2",
         "pinion_tooth1", "gear_tooth1", "pinion_tooth2", "gear_tooth2",
@@ -89,6 +91,12 @@ def test_to_pandas(res):
     assert len(df) == 360
     np.testing.assert_array_equal(df["k_mesh_n_per_m"].to_numpy(), res.k_mesh)
     np.testing.assert_allclose(df["lste_um"].to_numpy(), res.lste * 1e6, rtol=1e-15)
+    # The arrays under the names with their units (issue 28): the same numbers as the table.
+    np.testing.assert_array_equal(res.lste_um, df["lste_um"].to_numpy())
+    np.testing.assert_array_equal(res.nste_um, df["nste_um"].to_numpy())
+    np.testing.assert_array_equal(res.k_mesh_n_per_m, res.k_mesh)
+    np.testing.assert_allclose(res.s_mm, res.s * 1e3, rtol=0)
+    np.testing.assert_array_equal(res.force_n, res.force)
     inside = res.pairs_in_zone > 1
     np.testing.assert_array_equal(df["lsr2"].to_numpy()[inside], res.lsr[inside, 1])
     assert df["lsr2"][~inside].isna().all()

@@ -32,8 +32,13 @@ def test_tables_and_exports_equal_the_cli(cli, tmp_path):
     res = gearmesh.run(DEVIATED_TOML)
     out = cli_run(cli, DEVIATED_TOML, tmp_path / "cli", "--export", "fourier:7", "--export", "table")
     # mesh.csv and components.csv: the same columns and numbers (shortest round-trip text).
-    for frame, name in [(res.to_pandas(), "mesh.csv"), (res.components, "components.csv")]:
-        expected = pd.read_csv(out / name)
+    # Indexed by angle (components: by angle, pair and slice), as the CLI's first columns.
+    for frame, name, index in [
+        (res.to_pandas(), "mesh.csv", ["angle_deg"]),
+        (res.components, "components.csv", ["angle_deg", "pair", "slice"]),
+    ]:
+        expected = pd.read_csv(out / name).set_index(index)
+        assert list(frame.index.names) == index, name
         assert list(frame.columns) == list(expected.columns), name
         pd.testing.assert_frame_equal(frame, expected, check_dtype=False, rtol=0, atol=0)
     table = res.table()
@@ -76,7 +81,7 @@ def test_save_writes_the_cli_folder_in_either_format(cli, tmp_path):
     assert "mesh.csv" in files and "components.csv" in files and "summary.json" in files
     lean = res.save(tmp_path / "pq", format="parquet", components=False)
     assert "mesh.parquet" in lean and "components.parquet" not in lean
-    mesh = pd.read_csv(tmp_path / "csv" / "mesh.csv")
+    mesh = pd.read_csv(tmp_path / "csv" / "mesh.csv").set_index("angle_deg")
     pd.testing.assert_frame_equal(res.to_pandas(), mesh, check_dtype=False, rtol=0, atol=0)
     with pytest.raises(ValueError, match="format"):
         res.save(tmp_path / "x", format="xlsx")

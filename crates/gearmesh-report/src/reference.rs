@@ -193,7 +193,7 @@ pub const OTHER_COLUMN_DOCS: &[(&str, &str, &str)] = &[
     ("dynamics_sweep.csv", "dte_mean_um, dte_pp_um, dte_rms_um", "mean, peak-to-peak and RMS about the mean of the DTE (µm)"),
     ("dynamics_sweep.csv", "contact_loss_fraction, back_side_fraction", "fraction of the record without drive-side contact; in back-side contact"),
     ("dynamics_sweep.csv", "force_min_n, steady, response_periods", "smallest mesh force (N); steady state reached; response period in excitation periods"),
-    ("dynamics.csv", "dte_residual_um, dte_difference_um", "the DTE's residual signal (mesh harmonics and shaft orders 1, 2 of both gears removed) and difference signal (first-order sidebands removed too), µm (docs/model.md §26)"),
+    ("dynamics.csv", "dte_residual_um, dte_difference_um", "the DTE's residual signal (mesh harmonics and shaft orders 1, 2 of both gears removed) and difference signal (first-order sidebands removed too), µm (docs/model.md §27)"),
     ("dynamics_histories.csv", "speed_rpm", "with `dynamics.history_speeds_rpm`: the speed of each row's history; the other columns as dynamics.csv"),
     ("dynamics_sweep.csv", "fm0, fm4, na4", "condition indicators of the DTE record: FM0 = peak-to-peak / Σ mesh-harmonic amplitudes, FM4 = kurtosis of the difference signal, NA4 = kurtosis of the residual (blank when the residual is numerically zero)"),
     ("dynamics_sweep.csv", "dte_residual_rms_um, dte_difference_rms_um", "RMS of the residual and difference signals (µm)"),

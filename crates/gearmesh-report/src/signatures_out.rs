@@ -1,4 +1,4 @@
-//! Run-up maps and fault signatures as tables (docs/model.md §26): the order spectra of every
+//! Run-up maps and fault signatures as tables (docs/model.md §27): the order spectra of every
 //! speed (`dynamics_spectra`), the sidebands f_m ± k f_r of both shafts per speed
 //! (`dynamics_sidebands`), and the same signatures of the quasi-static LSTE of a revolution or
 //! hunting-period run (`sidebands`, and a `signatures` block in `summary.json`). With faults,

@@ -1,4 +1,4 @@
-//! Order spectra and the gear condition indicators of a periodic record (docs/model.md §26).
+//! Order spectra and the gear condition indicators of a periodic record (docs/model.md §27).
 //!
 //! A record is a signal sampled uniformly in pinion angle over a whole number of its periods
 //! (the quasi-static TE of a revolution or a hunting period, or a steady dynamic response), so

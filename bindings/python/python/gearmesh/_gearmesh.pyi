@@ -64,13 +64,23 @@ class Result:
     def warnings(self) -> List[str]:
         """The warnings of the run: each a ``gearmesh.RunWarning`` (a str, the message) with its
         ``code`` as in summary.json."""
+    k_mesh_n_per_m: npt.NDArray[np.float64]
+    """K_mesh (N/m), shape (N,) (``k_mesh`` under the name with its unit)."""
+    nste_um: npt.NDArray[np.float64]
+    """NSTE (µm), shape (N,)."""
+    lste_um: npt.NDArray[np.float64]
+    """LSTE (µm), shape (N,)."""
+    force_n: npt.NDArray[np.float64]
+    """Contact force of each pair (N), shape (N, P)."""
+    s_mm: npt.NDArray[np.float64]
+    """Position of each pair on the line of action (mm from N1), shape (N, P)."""
     def to_pandas(self) -> Any:
         """The CLI's mesh.csv as a pandas.DataFrame (columns with units: angle_deg,
         k_mesh_n_per_m, nste_um, lste_um, loaded_pairs, s{k}_mm, f{k}_n, lsr{k}; NaN outside
         the zone). ImportError without pandas."""
     @property
     def components(self) -> Any:
-        """The CLI's components.csv as a pandas.DataFrame."""
+        """The CLI's components.csv as a pandas.DataFrame indexed by (angle_deg, pair, slice)."""
     def fourier(self, n: int) -> Dict[str, Any]:
         """The first n harmonics of K_mesh, NSTE, LSTE over a mesh cycle with torque_nm and
         mesh_force_n (the CLI's fourier.json entry)."""
@@ -124,7 +134,7 @@ class GearPair:
 def default_config() -> Dict[str, Any]:
     """The built-in default case as a dict with the keys of the TOML input file."""
 
-def run(config: Config = None) -> Any:
+def run(config: Config = None, warn: bool = True) -> Any:
     """Solves ``config`` as ``gearmesh run`` does (a Result, or a dict for a study: see
     ``gearmesh.run``)."""
 

@@ -81,10 +81,12 @@ class BatchResult(list):
 def _run_one(config: Any) -> Tuple[bool, Any]:
     """(True, result) or (False, exception): a failure travels back as data, so a Dask batch
     or a thread pool keeps every other design's result."""
-    from . import run
+    from ._gearmesh import run as _run
+    from ._study import wrap
 
     try:
-        return True, run(config)
+        # The batch raises each distinct warning once (run_many), not once per design.
+        return True, wrap(_run(config, False))
     except (ValueError, RuntimeError, OSError, TypeError) as e:
         return False, e
 
