@@ -75,5 +75,27 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(dynamics_benches, benches);
+/// The condition signature of one recorded revolution of the Table 1 pair (40 cycles × 360
+/// steps = 14,400 samples): spectrum, residual and difference signals, FM0/FM4/NA4, sidebands.
+fn signature_bench(c: &mut Criterion) {
+    use gearmesh::signatures::{Record, Signature};
+    let (ex, model) = setup();
+    let s = Settings::default();
+    let r = dynamics::simulate(&ex, &model, &s, 3000.0, None, true)
+        .unwrap()
+        .0;
+    let dte = r.history.unwrap().dte;
+    let record = Record {
+        pinion_teeth: 40,
+        gear_teeth: 40,
+        revolutions: 1.0,
+    };
+    let mut g = c.benchmark_group("signatures");
+    g.bench_function(format!("one revolution, {} samples", dte.len()), |b| {
+        b.iter(|| black_box(Signature::new(black_box(&dte), &record, 0.0).indicators.fm4))
+    });
+    g.finish();
+}
+
+criterion_group!(dynamics_benches, benches, signature_bench);
 criterion_main!(dynamics_benches);

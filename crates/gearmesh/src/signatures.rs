@@ -73,19 +73,22 @@ impl OrderSpectrum {
     /// first sample at pinion angle `offset_rad` (phases refer to θ = 0). Bin h is 2 X_h / N
     /// (X_N/2 / N at Nyquist), so its modulus is the amplitude of the order's cosine.
     pub fn new(samples: &[f64], revolutions: f64, offset_rad: f64) -> Self {
-        let n = samples.len();
+        let raw = forward(samples).unwrap_or_default();
+        Self::from_raw(&raw, samples.len(), revolutions, offset_rad)
+    }
+
+    /// The spectrum from the raw transform X_h of `n` samples.
+    fn from_raw(raw: &[Complex64], n: usize, revolutions: f64, offset_rad: f64) -> Self {
         let order_step = 1.0 / revolutions;
-        let Some(mut bins) = forward(samples) else {
-            return Self {
-                order_step,
-                bins: Vec::new(),
-            };
-        };
-        for (h, b) in bins.iter_mut().enumerate() {
-            let scale = if h == 0 || 2 * h == n { 1.0 } else { 2.0 } / n as f64;
-            let turn = -(h as f64) * order_step * offset_rad;
-            *b *= scale * Complex64::from_polar(1.0, turn);
-        }
+        let bins = raw
+            .iter()
+            .enumerate()
+            .map(|(h, b)| {
+                let scale = if h == 0 || 2 * h == n { 1.0 } else { 2.0 } / n as f64;
+                let turn = -(h as f64) * order_step * offset_rad;
+                b * scale * Complex64::from_polar(1.0, turn)
+            })
+            .collect();
         Self { order_step, bins }
     }
 
@@ -133,13 +136,20 @@ impl OrderSpectrum {
     }
 }
 
+type Planner = realfft::RealFftPlanner<f64>;
+
+thread_local! {
+    /// Each thread's planner: its plans (one per record length) are made once and reused by
+    /// every later record of that length (every speed of a sweep has the same length).
+    static PLANNER: std::cell::RefCell<Planner> = std::cell::RefCell::new(Planner::new());
+}
+
 fn forward(samples: &[f64]) -> Option<Vec<Complex64>> {
     let n = samples.len();
     if n < 4 {
         return None;
     }
-    let mut planner = realfft::RealFftPlanner::<f64>::new();
-    let fft = planner.plan_fft_forward(n);
+    let fft = PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n));
     let mut input = samples.to_vec();
     let mut spec = fft.make_output_vec();
     fft.process(&mut input, &mut spec).ok()?;
@@ -147,8 +157,7 @@ fn forward(samples: &[f64]) -> Option<Vec<Complex64>> {
 }
 
 fn inverse(mut spec: Vec<Complex64>, n: usize) -> Option<Vec<f64>> {
-    let mut planner = realfft::RealFftPlanner::<f64>::new();
-    let ifft = planner.plan_fft_inverse(n);
+    let ifft = PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(n));
     spec[0].im = 0.0;
     if n % 2 == 0 {
         if let Some(last) = spec.last_mut() {
@@ -195,10 +204,15 @@ fn removed_bins(record: &Record, kind: Filtered, last: usize) -> Vec<usize> {
 
 /// The residual or difference signal of `samples` (the record of `record`), its mean removed.
 pub fn filtered(samples: &[f64], record: &Record, kind: Filtered) -> Vec<f64> {
-    let n = samples.len();
-    let Some(mut spec) = forward(samples) else {
-        return vec![0.0; n];
-    };
+    match forward(samples) {
+        Some(raw) => filter_raw(&raw, samples.len(), record, kind),
+        None => vec![0.0; samples.len()],
+    }
+}
+
+/// The `kind` signal from the raw transform of `n` samples.
+fn filter_raw(raw: &[Complex64], n: usize, record: &Record, kind: Filtered) -> Vec<f64> {
+    let mut spec = raw.to_vec();
     let last = spec.len() - 1;
     spec[0] = Complex64::new(0.0, 0.0);
     for h in removed_bins(record, kind, last) {
@@ -279,9 +293,25 @@ pub struct Signature {
 impl Signature {
     /// The signature of `samples` (a record of `record`, first sample at `offset_rad`).
     pub fn new(samples: &[f64], record: &Record, offset_rad: f64) -> Self {
-        let spectrum = OrderSpectrum::new(samples, record.revolutions, offset_rad);
+        // One forward transform for the spectrum and both filtered signals.
+        let n = samples.len();
+        let raw = forward(samples).unwrap_or_default();
+        let spectrum = OrderSpectrum::from_raw(&raw, n, record.revolutions, offset_rad);
         let sidebands = sidebands(&spectrum, record);
-        let indicators = indicators(samples, record, &spectrum, &sidebands);
+        let filter = |kind| match raw.is_empty() {
+            true => vec![0.0; n],
+            false => filter_raw(&raw, n, record, kind),
+        };
+        let residual = filter(Filtered::Residual);
+        let difference = filter(Filtered::Difference);
+        let indicators = indicators(
+            samples,
+            &spectrum,
+            &sidebands,
+            &residual,
+            &difference,
+            record,
+        );
         Self {
             spectrum,
             sidebands,
@@ -317,13 +347,13 @@ fn sidebands(s: &OrderSpectrum, record: &Record) -> Vec<Sideband> {
 
 fn indicators(
     samples: &[f64],
-    record: &Record,
     s: &OrderSpectrum,
     sidebands: &[Sideband],
+    residual: &[f64],
+    difference: &[f64],
+    record: &Record,
 ) -> Indicators {
     let floor = RESIDUAL_FLOOR * rms(samples).max(f64::MIN_POSITIVE);
-    let residual = filtered(samples, record, Filtered::Residual);
-    let difference = filtered(samples, record, Filtered::Difference);
     let top = s.order(s.len().saturating_sub(1));
     let mesh_sum: f64 = (1..)
         .map(|m| f64::from(m) * record.mesh_order())
@@ -345,10 +375,10 @@ fn indicators(
     };
     Indicators {
         fm0: (mesh_sum > floor && samples.len() >= 4).then(|| (hi - lo) / mesh_sum),
-        fm4: kurtosis(&difference, floor),
-        na4: kurtosis(&residual, floor),
-        residual_rms: rms(&residual),
-        difference_rms: rms(&difference),
+        fm4: kurtosis(difference, floor),
+        na4: kurtosis(residual, floor),
+        residual_rms: rms(residual),
+        difference_rms: rms(difference),
         sideband_level_pinion: level("pinion"),
         sideband_level_gear: level("gear"),
     }
