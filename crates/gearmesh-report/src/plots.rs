@@ -588,6 +588,13 @@ pub(crate) fn trace_shape(
     TraceShape::Band(upper.chain(lower).collect())
 }
 
+/// The two edges of a band polygon (column maxima, then minima back): each a function of x, so
+/// a thick stroke along it has no reversals to spike at.
+fn band_edges(poly: &[(f64, f64)]) -> [Vec<(f64, f64)>; 2] {
+    let half = poly.len() / 2;
+    [poly[..half].to_vec(), poly[half..].to_vec()]
+}
+
 /// Draws a trace shape in `style`'s colour (a band filled, a line stroked).
 pub(crate) fn draw_trace<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
@@ -600,6 +607,12 @@ where
     match shape {
         TraceShape::Line(pts) => chart.draw_series(LineSeries::new(pts, style)),
         TraceShape::Band(poly) => {
+            // The fill between the edges, and the edges stroked (a flat stretch has no area).
+            for edge in band_edges(&poly) {
+                chart
+                    .draw_series(LineSeries::new(edge, style))
+                    .map_err(err)?;
+            }
             chart.draw_series(std::iter::once(Polygon::new(poly, style.color.filled())))
         }
     }

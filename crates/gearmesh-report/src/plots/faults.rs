@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use super::{
     axes, err, exponent, frame, headroom, legend, line_style, padded, page, px, save, superscript,
-    thin, x_range, zones, Figure, FigureSet,
+    x_range, zones, Figure, FigureSet,
 };
 use crate::faults_out::FaultComparison;
 use crate::runner::VariantResult;
@@ -70,10 +70,27 @@ impl Figure for FaultsFigure<'_> {
                         Rectangle::new([(x, y - px(9)), (x + px(36), y + px(9))], PASS.filled())
                     });
             }
-            for (data, c, width, name) in [(hv, HEALTHY, 5, "healthy"), (fv, FAULTY, 3, "faulty")] {
-                let pts = f.angle_deg.iter().zip(data).map(|(&a, &v)| (a, v / scale));
+            let ranges = if idx == 0 {
+                [&h.k_mesh_range, &f.k_mesh_range]
+            } else {
+                [&h.lste_um_range, &f.lste_um_range]
+            };
+            for ((data, c, width, name), range) in
+                [(hv, HEALTHY, 5, "healthy"), (fv, FAULTY, 3, "faulty")]
+                    .into_iter()
+                    .zip(ranges)
+            {
+                // Min/max bands per pixel column for a long span, clamped to the axes.
+                let shape = super::trace_shape(&f.angle_deg, data, Some(range), scale, x, y);
+                let pts = match shape {
+                    super::TraceShape::Line(p) => p,
+                    band => {
+                        super::draw_trace(&mut chart, band, line_style(c, width))?;
+                        Vec::new()
+                    }
+                };
                 chart
-                    .draw_series(LineSeries::new(thin(pts, x, y), line_style(c, width)))
+                    .draw_series(LineSeries::new(pts, line_style(c, width)))
                     .map_err(err)?
                     .label(name)
                     .legend(move |(x, y)| {
