@@ -52,6 +52,7 @@ pub mod mesh_cycle;
 pub mod model;
 pub mod monte_carlo;
 pub mod numerics;
+pub mod planetary;
 pub mod problems;
 pub mod solver;
 pub mod spec;

@@ -1,8 +1,9 @@
-//! Numerical building blocks: quadrature rules, Chebyshev interpolants, a tiny dense solver, the
-//! power x^0.9 of the contact law, bisection.
+//! Numerical building blocks: quadrature rules, Chebyshev interpolants, a tiny dense solver, a
+//! symmetric eigen-solver, the power x^0.9 of the contact law, bisection.
 
 pub mod chebyshev;
 pub mod dense;
+pub mod eigen;
 pub mod power;
 pub mod quadrature;
 
