@@ -173,13 +173,13 @@ mod tests {
 
     #[test]
     fn one_pin_error_against_the_closed_form() {
-        // Fixed sun, N = 4, e_1 = +10 µm, α = 20°: d_1 = 2 e cos α, d̄ = d_1/4, so
+        // Fixed sun, N = 4, e_1 = +5 µm, α = 20°: d_1 = 2 e cos α, d̄ = d_1/4, so
         // F_1 = F̄ − k_eq d_1 (3/4), F_2..4 = F̄ + k_eq d_1/4, K_γ = 1 + k_eq d_1/(4 F̄).
-        // k_eq = 4e8·6e8/1e9 = 2.4e8 N/m, d_1 = 18.794 µm, F̄ = 3000 N:
-        // F_2 = 3000 + 1127.6 = 4127.6 N, K_γ = 1.37588.
-        let m = model(4, false, 10e-6);
+        // k_eq = 4e8·6e8/1e9 = 2.4e8 N/m, d_1 = 9.3969 µm, F̄ = 3000 N:
+        // F_2 = 3000 + 563.82 = 3563.82 N, K_γ = 1.187938.
+        let m = model(4, false, 5e-6);
         let s = m.solve(12_000.0);
-        let d1 = 2.0 * 10e-6 * 20f64.to_radians().cos();
+        let d1 = 2.0 * 5e-6 * 20f64.to_radians().cos();
         let k = 2.4e8;
         assert!((m.k_eq() - k).abs() < 1e-3);
         assert!((s.loads[0] - (3000.0 - k * d1 * 0.75)).abs() < 1e-6);
@@ -187,7 +187,7 @@ mod tests {
             assert!((s.loads[i] - (3000.0 + k * d1 / 4.0)).abs() < 1e-6);
         }
         assert!((s.factor - (1.0 + k * d1 / (4.0 * 3000.0))).abs() < 1e-12);
-        assert!((s.factor - 1.375_88).abs() < 1e-5);
+        assert!((s.factor - 1.187_938).abs() < 1e-6);
     }
 
     #[test]
@@ -214,8 +214,8 @@ mod tests {
         // and F_2 = F_4; then 2 t_1·x = d_1 and t_2·x = 0, so F_1 = F_3 = F̄ − k_eq d_1/4 and
         // F_2 = F_4 = F̄ + k_eq d_1/4: the sun halves planet 1's deficit (fixed: −3/4 k_eq d_1)
         // and K_γ is the fixed sun's.
-        let s = model(4, true, 10e-6).solve(12_000.0);
-        let kd = 2.4e8 * 2.0 * 10e-6 * 20f64.to_radians().cos();
+        let s = model(4, true, 5e-6).solve(12_000.0);
+        let kd = 2.4e8 * 2.0 * 5e-6 * 20f64.to_radians().cos();
         for (i, want) in [3000.0 - kd / 4.0, 3000.0 + kd / 4.0]
             .iter()
             .cycle()
@@ -228,7 +228,7 @@ mod tests {
                 s.loads[i]
             );
         }
-        let fixed = model(4, false, 10e-6).solve(12_000.0).factor;
+        let fixed = model(4, false, 5e-6).solve(12_000.0).factor;
         assert!((s.factor - fixed).abs() < 1e-6);
     }
 }
