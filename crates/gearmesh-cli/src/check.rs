@@ -46,6 +46,7 @@ pub fn run(args: &CheckArgs, out: &mut dyn std::io::Write) -> Result<(), Failure
     let loaded = match unit::load_input(args.config.as_deref())? {
         Input::Pair(loaded) => loaded,
         Input::Unit(u) => return check_unit(args, &u, out),
+        Input::Planetary(set) => return check_planetary(args, &set, out),
     };
     let text = match args.format {
         CheckFormat::Text => check::report_text(&loaded),
@@ -64,6 +65,30 @@ pub fn run(args: &CheckArgs, out: &mut dyn std::io::Write) -> Result<(), Failure
         }
     }
     Ok(())
+}
+
+/// The check of a planetary set file: the set (assembly, phases) and its two meshes.
+fn check_planetary(
+    args: &CheckArgs,
+    set: &gearmesh::planetary::PlanetarySet,
+    out: &mut dyn std::io::Write,
+) -> Result<(), Failure> {
+    if args.tooth_outline.is_some() {
+        return Err(Failure::input(
+            "--tooth-outline",
+            "",
+            "is for one pair: write the sun–planet or planet–ring mesh as a pair file",
+        ));
+    }
+    let text = match args.format {
+        CheckFormat::Text => gearmesh_report::planetary::check_text(set),
+        CheckFormat::Json => {
+            serde_json::to_string_pretty(&gearmesh_report::planetary::check_json(set))
+                .map_err(anyhow::Error::from)?
+                + "\n"
+        }
+    };
+    Ok(print(out, &text)?)
 }
 
 /// The check of a unit file: every stage's report (no tooth outlines: give a stage's file).

@@ -7,6 +7,8 @@ use std::io::{IsTerminal, Write};
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
+use gearmesh::planetary::PlanetarySet;
+use gearmesh_report::planetary::{self, PlanetaryOutcome};
 use gearmesh_report::run::{self, RunOutcome};
 use gearmesh_report::runner::Progress;
 use gearmesh_report::unit::{self, Input, LoadedUnit, UnitOutcome};
@@ -86,6 +88,8 @@ pub enum Outcome {
     Pair(Box<RunOutcome>),
     /// A unit file's run.
     Unit(UnitOutcome),
+    /// A planetary set's run.
+    Planetary(Box<PlanetaryOutcome>),
 }
 
 /// `gearmesh run`: a pair file (or the default) by [`run_pair`], a unit file by [`run_unit`].
@@ -93,7 +97,32 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<Outcome, Failure> {
     match unit::load_input(args.config.as_deref())? {
         Input::Pair(loaded) => run_pair(&loaded, args, out).map(|o| Outcome::Pair(Box::new(o))),
         Input::Unit(u) => run_unit(&u, args, out).map(Outcome::Unit),
+        Input::Planetary(set) => {
+            run_planetary(&set, args, out).map(|o| Outcome::Planetary(Box::new(o)))
+        }
     }
+}
+
+/// A planetary set: the report's set run, its notes, and the summary lines (`summary.json`
+/// with `--format json`).
+pub fn run_planetary(
+    set: &PlanetarySet,
+    args: &RunArgs,
+    out: &mut dyn Write,
+) -> Result<PlanetaryOutcome, Failure> {
+    let opts = args.options();
+    let outcome = planetary::run_planetary(set, &opts)?;
+    for n in &outcome.notes {
+        eprintln!("warning: {n}");
+    }
+    match args.format {
+        Format::Json => print_json(args, "summary.json", out)?,
+        Format::Csv | Format::Parquet if !args.quiet => {
+            print(out, &planetary::summary_text(set, &opts, &outcome.result))?
+        }
+        Format::Csv | Format::Parquet => {}
+    }
+    Ok(outcome)
 }
 
 /// A gear unit: the report's unit run, then its notes, every stage's warnings (named by stage)

@@ -12,6 +12,7 @@ pub mod faults_out;
 pub mod fourier;
 pub mod outline;
 pub mod output_dir;
+pub mod planetary;
 pub mod plots;
 pub mod reference;
 pub mod run;

@@ -16,6 +16,7 @@ use crate::runner::VariantResult;
 mod comparison;
 mod faults;
 mod pattern;
+pub mod planetary;
 mod settings;
 mod span;
 pub use comparison::{render_comparison, Curve, Markers};

@@ -36,10 +36,12 @@ pub enum Input {
     Pair(Box<Loaded>),
     /// A unit file (`[unit]`, `[[stage]]`).
     Unit(LoadedUnit),
+    /// A planetary set file (`[planetary]`, docs/input.md §8).
+    Planetary(Box<gearmesh::planetary::PlanetarySet>),
 }
 
 /// Loads `config` (the built-in default without one): a unit file when it has `[unit]` or
-/// `[[stage]]`, else a pair file.
+/// `[[stage]]`, a planetary set when it has `[planetary]`, else a pair file.
 pub fn load_input(config: Option<&Path>) -> Result<Input, Failure> {
     let Some(path) = config else {
         return Ok(Input::Pair(Box::new(config::load(None)?)));
@@ -48,6 +50,11 @@ pub fn load_input(config: Option<&Path>) -> Result<Input, Failure> {
     if gearmesh::unit::is_unit_text(&text) {
         let base = path.parent().unwrap_or(Path::new(""));
         return Ok(Input::Unit(load_text(&text, base)?));
+    }
+    if gearmesh::planetary::is_planetary_text(&text) {
+        return Ok(Input::Planetary(Box::new(crate::planetary::load_text(
+            &text,
+        )?)));
     }
     Ok(Input::Pair(Box::new(config::load_text(&text)?)))
 }

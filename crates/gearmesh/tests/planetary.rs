@@ -428,5 +428,5 @@ fn the_example_sets_modes() {
     let r = parse(&example()).solve().unwrap();
     assert_eq!(r.modes.iter().map(|m| m.multiplicity).sum::<usize>(), 18);
     // The ring fixed, the sun and carrier free to turn: one rigid-body rotation at 0 Hz.
-    assert!(r.modes[0].frequency_hz < 1e-2 && r.modes[0].kind == ModeType::Rotational);
+    assert!(r.modes[0].frequency_hz == 0.0 && r.modes[0].kind == ModeType::Rotational);
 }

@@ -88,6 +88,8 @@ pub struct Mode {
 
 /// Two frequencies within this relative distance are one (repeated) frequency.
 pub const REPEATED: f64 = 1e-6;
+/// An eigenvalue ω² below this fraction of the largest is a rigid-body mode (0 Hz).
+pub const RIGID: f64 = 1e-12;
 /// An energy share below this is no motion (the classification's tolerance).
 pub const STILL: f64 = 1e-6;
 
@@ -175,9 +177,18 @@ impl LumpedSet {
             }
         }
         let (vals, vecs) = symmetric_eigen(&a, n);
+        // A rigid-body mode (a member free to turn) comes out as ±rounding: 0 Hz below
+        // RIGID of the largest eigenvalue.
+        let top = vals.last().copied().unwrap_or(0.0).abs();
         let freqs = vals
             .iter()
-            .map(|v| v.max(0.0).sqrt() / (2.0 * PI))
+            .map(|&v| {
+                if v <= RIGID * top {
+                    0.0
+                } else {
+                    v.sqrt() / (2.0 * PI)
+                }
+            })
             .collect();
         // v = M^{1/2} φ: v_i² is DOF i's share of the mode's kinetic energy.
         let shares = vecs.iter().map(|v| v * v).collect();

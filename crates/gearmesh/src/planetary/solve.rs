@@ -159,6 +159,23 @@ impl PlanetarySet {
         }
     }
 
+    /// K_γ against planet 1's tangential pin error (the other planets as given): one value per
+    /// error in `errors_m` (m), for a fixed and a floating sun, at mean mesh stiffnesses `k`.
+    pub fn sharing_curve(&self, k: [f64; 2], errors_m: &[f64]) -> Vec<[f64; 2]> {
+        let total = self.sun_planet.force() * self.planets() as f64;
+        errors_m
+            .iter()
+            .map(|&e| {
+                let mut m = self.sharing_model(k);
+                m.tangential[0] = e;
+                m.floating_sun = false;
+                let fixed = m.solve(total).factor;
+                m.floating_sun = true;
+                [fixed, m.solve(total).factor]
+            })
+            .collect()
+    }
+
     /// The geometry of the net excitation sums.
     pub fn set_geometry(&self) -> SetGeometry {
         let (sp, pr) = (self.sun_planet.pair(), self.planet_ring.pair());
