@@ -137,6 +137,12 @@ fn example_analyses(path: &std::path::Path, text: &str) -> Vec<Analysis> {
             .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         return unit.stages().iter().map(|s| s.analysis().clone()).collect();
     }
+    if gearmesh::planetary::is_planetary_text(text) {
+        // A planetary set: its sun–planet and planet–ring meshes.
+        let set = gearmesh::planetary::PlanetarySet::parse(text)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        return vec![set.sun_planet().clone(), set.planet_ring().clone()];
+    }
     let mut t: toml::Table = toml::from_str(text).unwrap();
     t.remove("study");
     vec![Analysis::from_toml(&toml::to_string(&t).unwrap())
