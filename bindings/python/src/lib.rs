@@ -19,6 +19,7 @@ mod convert;
 mod dynamics;
 mod errors;
 mod export;
+mod planetary;
 mod solve;
 mod study;
 mod unit;
@@ -527,6 +528,7 @@ fn _gearmesh(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(unit::import_rexs, m)?)?;
     m.add_function(wrap_pyfunction!(unit::_run_unit, m)?)?;
+    m.add_function(wrap_pyfunction!(planetary::_planetary, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::dynamics_py, m)?)?;
     m.add_class::<dynamics::DynamicsResult>()?;
     m.add_function(wrap_pyfunction!(_raise_engine_error, m)?)?;

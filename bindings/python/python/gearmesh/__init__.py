@@ -20,7 +20,8 @@ A file with a ``[study]`` or ``[tolerance]`` table gives a :class:`StudyResult` 
 on a Dask cluster and keeps every design's result or its error, by index.
 
 Gear units: ``import_rexs(path)`` gives the stages of a REXS file as configs, ``run_unit(config)``
-runs a unit (``[unit]`` + ``[[stage]]``) as ``gearmesh run`` does.
+runs a unit (``[unit]`` + ``[[stage]]``) as ``gearmesh run`` does. Planetary sets:
+``planetary(config)`` solves a ``[planetary]`` set (docs/input.md §8).
 
 Bad input raises ``ValueError`` with the CLI's message; a solver failure ``RuntimeError``.
 """
@@ -39,6 +40,7 @@ from ._gearmesh import (
 from ._gearmesh import run as _run
 from ._many import BatchResult, DesignFailure, run_many
 from ._study import StudyResult, ToleranceResult, wrap as _wrap
+from ._planetary import PlanetaryResult, planetary
 from ._unit import RexsImport, UnitResult, import_rexs, run_unit
 
 
@@ -56,6 +58,7 @@ __all__ = [
     "Dynamics",
     "GearPair",
     "GearmeshWarning",
+    "PlanetaryResult",
     "Result",
     "RexsImport",
     "StudyResult",
@@ -65,6 +68,7 @@ __all__ = [
     "default_config",
     "dynamics",
     "import_rexs",
+    "planetary",
     "run",
     "run_many",
     "run_unit",
