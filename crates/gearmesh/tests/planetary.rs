@@ -430,3 +430,36 @@ fn the_example_sets_modes() {
     // The ring fixed, the sun and carrier free to turn: one rigid-body rotation at 0 Hz.
     assert!(r.modes[0].frequency_hz == 0.0 && r.modes[0].kind == ModeType::Rotational);
 }
+
+#[test]
+fn a_sequentially_phased_set_through_the_engine() {
+    // z = 22/29/80, N = 3 ((22 + 80)/3 = 34 assembles; 22/3 is not whole): with equal loads the
+    // sun's torque keeps harmonic l only for l·22/3 whole (l = 3, 6, 9) and its translation
+    // only for 22 l ± 1 ≡ 0 (mod 3), i.e. l not a multiple of 3 (Parker & Lin 2004).
+    let text = example()
+        .replace("teeth = 24", "teeth = 22")
+        .replace("teeth = 36", "teeth = 29")
+        .replace("teeth = 96", "teeth = 80")
+        .replace("[15.0, 0.0, 0.0]", "[0.0, 0.0, 0.0]");
+    let set = parse(&text);
+    assert!((set.phases().sun[1] - 1.0 / 3.0).abs() < 1e-12);
+    let r = set.solve().unwrap();
+    let scale = r.net.iter().map(|h| h.amplitude).fold(0.0, f64::max);
+    for l in 1..=9 {
+        let torque = amp(&r.net, Member::Sun, Direction::Torque, l);
+        let force = amp(&r.net, Member::Sun, Direction::X, l).hypot(amp(
+            &r.net,
+            Member::Sun,
+            Direction::Y,
+            l,
+        ));
+        // Amplitudes that cancel do so to rounding (1e-9 of the largest line).
+        if l % 3 == 0 {
+            assert!(force < 1e-9 * scale, "l = {l}: {force}");
+        } else {
+            assert!(torque < 1e-9 * scale, "l = {l}: {torque}");
+            assert!(force > 1e-6 * scale, "l = {l}");
+        }
+    }
+    assert!(amp(&r.net, Member::Sun, Direction::Torque, 3) > 1e-6 * scale);
+}
