@@ -326,6 +326,7 @@ fn table<T, D: Rows<T>>(staging: &Staging, name: &str, def: D, items: &[T]) -> R
 /// `gearmesh run SET.toml`: solves the set and writes its folder (one staging folder, moved
 /// into place once: a failed run leaves the user's folder as it was).
 pub fn run_planetary(set: &PlanetarySet, opts: &RunOptions) -> Result<PlanetaryOutcome, Failure> {
+    check_work(set, opts)?;
     let staging = Staging::new(&opts.out, "gearmesh run")?;
     let result = set
         .solve()
@@ -370,6 +371,21 @@ pub fn run_planetary(set: &PlanetarySet, opts: &RunOptions) -> Result<PlanetaryO
         files,
         notes,
     })
+}
+
+/// At most 2(N + 1) mesh-cycle sweeps (both meshes at the equal share, then at each planet's
+/// load): refused before anything is written when that exceeds `--max-positions`.
+fn check_work(set: &PlanetarySet, opts: &RunOptions) -> Result<(), Failure> {
+    let per = set.sun_planet().sweep().positions_per_cycle as u64;
+    let work = per.saturating_mul(2 * (set.planets() as u64 + 1));
+    if work <= opts.max_positions {
+        return Ok(());
+    }
+    Err(Failure::input(
+        "--max-positions",
+        &opts.max_positions.to_string(),
+        format!("this set would solve up to {work} positions (2(N + 1) mesh cycles of {per}); reduce sweep.positions_per_cycle or raise the limit with --max-positions {work}"),
+    ))
 }
 
 /// The lines `gearmesh run` prints after a set run.
@@ -562,5 +578,11 @@ mod tests {
         );
         assert_eq!(net.lines().count(), 1 + 9 * 10);
         assert!(net.lines().nth(1).unwrap().starts_with("sun,torque,1,"));
+        // 2(3 + 1) sweeps of 180 positions = 1440: refused below that, nothing written.
+        let mut small = RunOptions::new(tmp.path().join("small"));
+        small.max_positions = 1439;
+        let e = run_planetary(&set, &small).unwrap_err().to_string();
+        assert!(e.contains("up to 1440 positions"), "{e}");
+        assert!(!tmp.path().join("small").exists());
     }
 }

@@ -172,7 +172,7 @@ pub const COMPONENT_COLUMN_DOCS: &[(&str, &str)] = &[
 ];
 
 /// Meaning and unit of the columns of `study.csv`, `study_summary.csv`, `table.csv`, the
-/// dynamics tables and `unit_summary.csv`.
+/// dynamics tables, `unit_summary.csv` and a planetary set's tables.
 pub const OTHER_COLUMN_DOCS: &[(&str, &str, &str)] = &[
     ("study.csv", "variant, value", "variant number (1-based) and its study value as written in TOML"),
     ("study.csv", "index", "position index i of the sweep"),
@@ -200,6 +200,16 @@ pub const OTHER_COLUMN_DOCS: &[(&str, &str, &str)] = &[
     ("unit_summary.csv", "k_mesh_mean_n_per_m, lste_pp_um, k_h_beta_max", "mean K_mesh (N/m), peak-to-peak LSTE (µm), ISO 6336-1 K_Hβ over b/20 strips, as in the stage's summary.json"),
     ("unit_summary.csv", "iso_k_h_beta, iso_c_gamma_alpha_n_per_mm_um", "ISO 6336-1:2019 method C K_Hβ (summary.json's `iso6336.k_h_beta`) and method B mesh stiffness c_γα (N/(mm·µm)) at the stage's torque"),
     ("unit_summary.csv", "iso_kv, dynamic_factor", "with `[dynamics]` only (blank otherwise): ISO 6336-1 method B K_v and the dynamic model's largest over static mesh force at the stage's speed"),
+    ("planetary_meshes.csv", "mesh, planet, phase_mesh_cycles", "a planetary set's mesh (`sun-planet n`, `planet n-ring`), its planet (1-based) and its lag behind sun–planet mesh 1 in mesh cycles, [0, 1) (docs/model.md §26.2)"),
+    ("planetary_meshes.csv", "force_n, k_mesh_mean_n_per_m, k_mesh_min_n_per_m, k_mesh_max_n_per_m", "the mesh force of its planet (N) and its K_mesh over one mesh cycle (N/m)"),
+    ("planetary_meshes.csv", "lste_mean_um, lste_pp_um", "mean and peak-to-peak LSTE of the mesh (µm)"),
+    ("planetary_trace.csv", "position, tau_mesh_cycles, mesh, k_mesh_n_per_m, lste_um", "every mesh at set time τ = position/n (mesh cycles of sun–planet 1), each at its phase: K_mesh (N/m), LSTE (µm)"),
+    ("planet_loads.csv", "planet, angle_deg, pin_error_tangential_um, pin_error_radial_um", "planet (1-based), its angle ψ (°) and pin position errors (µm)"),
+    ("planet_loads.csv", "load_n, load_ratio", "its mesh force (N) from the load sharing (docs/model.md §26.3) and that over the mean"),
+    ("net_excitation.csv", "member, direction, mesh_order, amplitude, unit, frequency_hz", "sun, ring or carrier; torque, x or y; order l of the mesh frequency; amplitude of the phased net excitation in `unit` (N·m for torque, N for x, y; docs/model.md §26.4); l·f_m (Hz) with an input speed"),
+    ("modes.csv", "frequency_hz, type, multiplicity", "natural frequency (Hz) of Lin & Parker's model, rotational, translational or planet, and how many modes share it (docs/model.md §26.5)"),
+    ("modes.csv", "central_rotation_share, central_translation_share", "share of the modes' kinetic energy in the sun's, ring's and carrier's rotation and translation"),
+    ("load_sharing.csv", "pin_error_tangential_um, load_sharing_factor_fixed_sun, load_sharing_factor_floating_sun", "planet 1's tangential pin error (µm) and K_γ with a fixed and a floating sun"),
 ];
 
 /// The output-column reference as Markdown.
@@ -248,6 +258,30 @@ mod tests {
             .chain(&crate::unit::UNIT_SUMMARY_COLUMNS)
         {
             assert!(text.contains(&format!("`{c}`")), "{c}");
+        }
+    }
+
+    #[test]
+    fn every_planetary_column_is_documented() {
+        use crate::planetary::{
+            MeshTable, ModeTable, NetTable, PlanetLoadTable, SharingTable, TraceTable,
+        };
+        use crate::table::Columns;
+        let text = columns_markdown();
+        let tables: [Box<dyn Columns>; 6] = [
+            Box::new(MeshTable),
+            Box::new(TraceTable),
+            Box::new(PlanetLoadTable),
+            Box::new(NetTable {
+                mesh_frequency_hz: None,
+            }),
+            Box::new(ModeTable),
+            Box::new(SharingTable),
+        ];
+        for t in tables {
+            for c in t.columns() {
+                assert!(text.contains(&format!("`{}`", c.name)), "{}", c.name);
+            }
         }
     }
 }
