@@ -96,6 +96,21 @@ fn frame<'py>(
     Ok(pandas.getattr("DataFrame")?.call1((data,))?)
 }
 
+/// A pandas DataFrame of the rows `def` makes of `items` (the table a file would hold).
+pub fn rows_frame<'py, T, D: Rows<T>>(
+    py: Python<'py>,
+    def: &D,
+    items: &[T],
+    what: &'static str,
+) -> BindResult<Bound<'py, PyAny>> {
+    let columns = def.columns();
+    let mut chunk = Chunk::new(&columns);
+    for item in items {
+        def.rows(item, &mut chunk);
+    }
+    frame(py, &columns, chunk, what)
+}
+
 fn table_frame<'py, D: Rows<gearmesh::SweepPoint> + Sync>(
     py: Python<'py>,
     spec: &InputSpec,
@@ -114,12 +129,17 @@ pub fn mesh_frame<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'p
     let def = MeshTable {
         pair_columns: gearmesh_report::export::pair_columns(&analysis),
     };
-    table_frame(py, spec, def, "Result.to_pandas()")
+    let df = table_frame(py, spec, def, "Result.to_pandas()")?;
+    Ok(df.call_method1("set_index", ("angle_deg",))?)
 }
+
+/// The index of `Result.components`: one row per position, contact and slice.
+pub const COMPONENTS_INDEX: [&str; 3] = ["angle_deg", "pair", "slice"];
 
 /// `Result.components`: the `components.csv` table.
 pub fn components_frame<'py>(py: Python<'py>, spec: &InputSpec) -> BindResult<Bound<'py, PyAny>> {
-    table_frame(py, spec, ComponentsTable, "Result.components")
+    let df = table_frame(py, spec, ComponentsTable, "Result.components")?;
+    Ok(df.call_method1("set_index", (COMPONENTS_INDEX.to_vec(),))?)
 }
 
 /// `Result.fourier(n)`: the variant entry of `fourier.json` with the document's definitions.
@@ -185,7 +205,7 @@ pub fn save(
     dir: std::path::PathBuf,
     format: &str,
     plots: bool,
-    components: bool,
+    components: Option<bool>,
     exports: Vec<String>,
 ) -> BindResult<Vec<String>> {
     use gearmesh_report::run::{self, Format, RunOptions};
@@ -213,7 +233,11 @@ pub fn save(
         exports,
         format,
         plots,
-        components,
+        components: match components {
+            None => run::Components::Auto,
+            Some(true) => run::Components::Always,
+            Some(false) => run::Components::Never,
+        },
         ..RunOptions::new(dir)
     };
     match py.detach(|| run::run(&loaded, &opts, &mut ())) {

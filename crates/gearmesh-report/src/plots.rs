@@ -295,6 +295,9 @@ where
             )
         }))
         .map_err(err)?;
+    // The legend names the unit only when it is short (`µm`); a scaled unit (`10⁸ N/m`) is on
+    // the axis, and would overflow the legend's column.
+    let unit = if unit.chars().count() <= 3 { unit } else { "" };
     // p5 dashed blue, median solid red, p95 dotted (short dashes) orange.
     for (p, label, style, dash) in [
         (
@@ -540,6 +543,71 @@ fn thin(
     out
 }
 
+/// Pixel columns a trace is decimated to (about the plot area's width at 1× scale).
+pub(crate) const TRACE_COLUMNS: usize = 700;
+
+/// How a trace is drawn: a line through its points, or (denser than two points per pixel
+/// column) the band between the smallest and largest value in each column.
+pub(crate) enum TraceShape {
+    /// The points, thinned.
+    Line(Vec<(f64, f64)>),
+    /// A closed polygon: the column maxima left to right, then the minima back.
+    Band(Vec<(f64, f64)>),
+}
+
+/// The shape of the trace (`angle`, `value`) with each point standing for the range
+/// `range[i]` of the positions it was kept for (min/max decimation: no extreme is lost),
+/// every value scaled by `1/scale` and clamped to the axes `y` (nothing is drawn outside them).
+pub(crate) fn trace_shape(
+    angle: &[f64],
+    value: &[f64],
+    range: Option<&[(f64, f64)]>,
+    scale: f64,
+    x: (f64, f64),
+    y: (f64, f64),
+) -> TraceShape {
+    let clamp = |v: f64| (v / scale).clamp(y.0, y.1);
+    if angle.len() <= 2 * TRACE_COLUMNS {
+        let pts = angle.iter().zip(value).map(|(&a, &v)| (a, clamp(v)));
+        return TraceShape::Line(thin(pts, x, y));
+    }
+    let width = (x.1 - x.0) / TRACE_COLUMNS as f64;
+    let mut cols = vec![(f64::INFINITY, f64::NEG_INFINITY); TRACE_COLUMNS];
+    for (i, (&a, &v)) in angle.iter().zip(value).enumerate() {
+        let (lo, hi) = range.and_then(|r| r.get(i)).copied().unwrap_or((v, v));
+        let c = (((a - x.0) / width).floor().max(0.0) as usize).min(TRACE_COLUMNS - 1);
+        cols[c] = (cols[c].0.min(lo), cols[c].1.max(hi));
+    }
+    let filled: Vec<(f64, (f64, f64))> = cols
+        .into_iter()
+        .enumerate()
+        .filter(|(_, c)| c.0 <= c.1)
+        .map(|(k, c)| (x.0 + (k as f64 + 0.5) * width, c))
+        .collect();
+    let upper = filled.iter().map(|&(a, c)| (a, clamp(c.1)));
+    let lower = filled.iter().rev().map(|&(a, c)| (a, clamp(c.0)));
+    TraceShape::Band(upper.chain(lower).collect())
+}
+
+/// Draws a trace shape in `style`'s colour (a band filled, a line stroked).
+pub(crate) fn draw_trace<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    shape: TraceShape,
+    style: ShapeStyle,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    match shape {
+        TraceShape::Line(pts) => chart.draw_series(LineSeries::new(pts, style)),
+        TraceShape::Band(poly) => {
+            chart.draw_series(std::iter::once(Polygon::new(poly, style.color.filled())))
+        }
+    }
+    .map_err(err)?;
+    Ok(())
+}
+
 fn min_max<'a>(it: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     it.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
         (a.min(v), b.max(v))
@@ -727,6 +795,15 @@ fn tick(v: f64, decimals: usize) -> String {
 }
 
 /// Shortest decimal label for an axis value.
+/// `v` with four significant digits (`6.234e7`, `4.112`).
+pub(crate) fn trim_sig(v: f64) -> String {
+    if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
+        format!("{v:.3e}")
+    } else {
+        format!("{}", (v * 1e4).round() / 1e4)
+    }
+}
+
 pub(crate) fn trim(v: f64) -> String {
     let s = format!("{v:.3}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
@@ -876,7 +953,7 @@ where
         .map(|v| (v.trace.angle_deg.clone(), v.trace.loaded.clone()))
         .collect();
     if !shared_zones(&traces, x.1) {
-        return Ok(());
+        return variant_zone_strips(chart, set, x, y, entries);
     }
     let t = &vs[0].trace;
     shade(
@@ -888,6 +965,35 @@ where
         zone_note(set),
         entries,
     )
+}
+
+/// Zones that differ between variants: a strip per variant along the bottom of the plot, in
+/// the variant's colour, over its positions with two or more loaded pairs.
+fn variant_zone_strips<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    set: &FigureSet,
+    x: (f64, f64),
+    y: (f64, f64),
+    entries: &mut Entries,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let vs = set.variants;
+    let h = 0.025 * (y.1 - y.0);
+    for (i, v) in vs.iter().enumerate() {
+        let z = zones(&v.trace.angle_deg, &v.trace.loaded, 2, x.1);
+        let (b0, b1) = (y.0 + i as f64 * h, y.0 + (i + 1) as f64 * h);
+        let c = colour(i, vs.len()).mix(0.45);
+        chart
+            .draw_series(
+                z.into_iter()
+                    .map(|(a, b)| Rectangle::new([(a.max(x.0), b0), (b.min(x.1), b1)], c.filled())),
+            )
+            .map_err(err)?;
+    }
+    entries.push(("2+ pairs: strips".to_string(), Mark::Patch(ZONE3)));
+    Ok(())
 }
 
 fn shared_zones(series: &[(Vec<f64>, Vec<u8>)], end: f64) -> bool {
@@ -972,15 +1078,9 @@ where
     }
     for (i, v) in vs.iter().enumerate() {
         let c = colour(i, vs.len());
-        let pts = v
-            .trace
-            .angle_deg
-            .iter()
-            .zip(&v.trace.k_mesh)
-            .map(|(&a, &k)| (a, k / scale));
-        chart
-            .draw_series(LineSeries::new(thin(pts, x, y), line_style(c, 3)))
-            .map_err(err)?;
+        let t = &v.trace;
+        let shape = trace_shape(&t.angle_deg, &t.k_mesh, Some(&t.k_mesh_range), scale, x, y);
+        draw_trace(&mut chart, shape, line_style(c, 3))?;
         let label = if vs.len() == 1 {
             "K_mesh".to_string()
         } else {
@@ -1047,16 +1147,8 @@ where
     for (i, v) in vs.iter().enumerate() {
         let c = colour(i, vs.len());
         let t = &v.trace;
-        chart
-            .draw_series(LineSeries::new(
-                thin(
-                    t.angle_deg.iter().zip(&t.lste_um).map(|(&a, &e)| (a, e)),
-                    x,
-                    y,
-                ),
-                line_style(c, 3),
-            ))
-            .map_err(err)?;
+        let shape = trace_shape(&t.angle_deg, &t.lste_um, Some(&t.lste_um_range), 1.0, x, y);
+        draw_trace(&mut chart, shape, line_style(c, 3))?;
         let prefix = if vs.len() == 1 {
             String::new()
         } else {
@@ -1079,18 +1171,14 @@ where
         } else {
             "NSTE".to_string()
         };
-        chart
-            .draw_series(DashedLineSeries::new(
-                thin(
-                    t.angle_deg.iter().zip(&t.nste_um).map(|(&a, &e)| (a, e)),
-                    x,
-                    y,
-                ),
-                pu(10),
-                pu(7),
-                line_style(nc, 2),
-            ))
-            .map_err(err)?;
+        match trace_shape(&t.angle_deg, &t.nste_um, Some(&t.nste_um_range), 1.0, x, y) {
+            TraceShape::Line(pts) => {
+                chart
+                    .draw_series(DashedLineSeries::new(pts, pu(10), pu(7), line_style(nc, 2)))
+                    .map_err(err)?;
+            }
+            band => draw_trace(&mut chart, band, line_style(RGBColor(170, 170, 170), 2))?,
+        }
         entries.push((label, Mark::Dashed(line_style(nc, 2), px(7))));
     }
     frame(&mut chart, x, y)?;
@@ -1371,13 +1459,6 @@ where
 {
     let vs = set.variants;
     let n = vs.len();
-    let offset = |i: usize| -> f64 {
-        if n == 1 {
-            0.0
-        } else {
-            (i as f64 / (n - 1) as f64 - 0.5) * 0.5 * zp as f64
-        }
-    };
     let (area, side) = with_legend(whole);
     let area = &area;
     let mut entries = Entries::new();
@@ -1425,30 +1506,42 @@ where
                 )
         }))
         .map_err(err)?;
-    for (i, (k, l)) in spectra.iter().enumerate() {
-        let c = colour(i, n);
-        let c = if n == 1 && panel == 1 {
+    // Every variant's stem on its exact order, the tallest drawn first so that each shorter
+    // one (and every dot) stays visible in front of it.
+    let colour_of = |i: usize| {
+        if n == 1 && panel == 1 {
             RGBColor(0, 114, 178)
         } else {
-            c
-        };
-        let orders = if panel == 0 { k } else { l };
-        let dx = offset(i);
-        chart
-            .draw_series(orders.iter().map(|o| {
-                let xo = f64::from(o.order) + dx;
-                PathElement::new(vec![(xo, 0.0), (xo, o.amplitude / scale)], line_style(c, 4))
-            }))
-            .map_err(err)?;
-        chart
-            .draw_series(orders.iter().map(|o| {
-                Circle::new(
-                    (f64::from(o.order) + dx, o.amplitude / scale),
-                    pu(7),
-                    c.filled(),
-                )
-            }))
-            .map_err(err)?;
+            colour(i, n)
+        }
+    };
+    let mut stems: Vec<(f64, f64, RGBColor)> = spectra
+        .iter()
+        .enumerate()
+        .flat_map(|(i, (k, l))| {
+            let orders = if panel == 0 { k } else { l };
+            orders
+                .iter()
+                .map(move |o| (f64::from(o.order), o.amplitude / scale, colour_of(i)))
+        })
+        .collect();
+    stems.sort_by(|a, b| b.1.total_cmp(&a.1));
+    chart
+        .draw_series(
+            stems
+                .iter()
+                .map(|&(o, a, c)| PathElement::new(vec![(o, 0.0), (o, a)], line_style(c, 4))),
+        )
+        .map_err(err)?;
+    chart
+        .draw_series(
+            stems
+                .iter()
+                .map(|&(o, a, c)| Circle::new((o, a), pu(7), c.filled())),
+        )
+        .map_err(err)?;
+    for i in 0..spectra.len() {
+        let c = colour_of(i);
         if n > 1 && panel == 0 {
             entries.push((variant_label(set, &vs[i]), Mark::Dot(c)));
         } else if n == 1 {

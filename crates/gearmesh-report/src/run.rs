@@ -96,8 +96,42 @@ pub struct RunOptions {
     pub format: Format,
     /// Draw the figures.
     pub plots: bool,
-    /// Write `components` (every compliance of every pair).
-    pub components: bool,
+    /// Whether `components` (every compliance of every pair) is written.
+    pub components: Components,
+}
+
+/// Above this many positions `components` is written only when asked: a hunting period of a
+/// 23/41 pair at 360 positions per cycle would otherwise write ~190 MB unasked.
+pub const LEAN_POSITIONS: usize = 100_000;
+
+/// When `components` is written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Components {
+    /// Up to [`LEAN_POSITIONS`] positions (the default).
+    #[default]
+    Auto,
+    /// Always (`--components`).
+    Always,
+    /// Never (`--no-components`).
+    Never,
+}
+
+impl Components {
+    /// Whether a run of `positions` positions writes it.
+    pub fn writes(self, positions: usize) -> bool {
+        match self {
+            Self::Auto => positions <= LEAN_POSITIONS,
+            Self::Always => true,
+            Self::Never => false,
+        }
+    }
+
+    /// The note of a run that left it out by the lean default, if this one did.
+    pub fn lean_note(self, positions: usize) -> Option<String> {
+        (self == Self::Auto && !self.writes(positions)).then(|| {
+            format!("components.csv was not written: {positions} positions exceed {LEAN_POSITIONS} (it would take about {} MB); pass --components (Python: components=True) to write it", positions * 400 / 1_000_000)
+        })
+    }
 }
 
 impl RunOptions {
@@ -109,7 +143,7 @@ impl RunOptions {
             exports: Vec::new(),
             format: Format::Csv,
             plots: true,
-            components: true,
+            components: Components::Auto,
         }
     }
 }
@@ -205,7 +239,7 @@ fn check_work(opts: &RunOptions, loaded: &Loaded) -> Result<(), Failure> {
             } else {
                 ""
             },
-            work.describe(opts.components)
+            work.describe(opts.components.writes(work.positions as usize))
         ),
     ))
 }
@@ -288,6 +322,21 @@ struct Single {
     excitation: Option<ExcitationSamples>,
 }
 
+/// The sweep's span as a signature record: whole pinion revolutions (a pinion revolution or the
+/// hunting period), else None (a mesh-cycle record holds no shaft orders).
+pub fn signature_record(a: &gearmesh::Analysis) -> Option<gearmesh::signatures::Record> {
+    use gearmesh::mesh_cycle::Span;
+    let sw = a.sweep();
+    let (zp, zg) = (a.pair().pinion.teeth, a.pair().gear.teeth);
+    matches!(sw.span, Span::PinionRevolution | Span::HuntingPeriod).then(|| {
+        gearmesh::signatures::Record {
+            pinion_teeth: zp,
+            gear_teeth: zg,
+            revolutions: sw.len() as f64 / sw.positions_per_cycle as f64 / f64::from(zp),
+        }
+    })
+}
+
 /// The sinks of a run without a study: the tables, `result.json`, the passes of faulty teeth
 /// and the dynamics' excitation, fed position by position.
 struct SingleSinks<'a> {
@@ -295,12 +344,16 @@ struct SingleSinks<'a> {
     components: Option<NamedTable<'a, export::ComponentsTable>>,
     passes: Option<PassTracker>,
     excitation: Option<ExcitationSamples>,
+    lste: Option<Vec<f64>>,
 }
 
 impl SingleSinks<'_> {
     fn push(&mut self, p: &SweepPoint, json: Option<&mut Json>) -> anyhow::Result<()> {
         if let Some(t) = self.passes.as_mut() {
             t.push(p);
+        }
+        if let Some(l) = self.lste.as_mut() {
+            l.push(p.result.lste);
         }
         if let Some(x) = self.excitation.as_mut() {
             x.push(p);
@@ -335,7 +388,7 @@ fn solve_single(
                 pair_columns: export::pair_columns(&v.analysis),
             },
         )?,
-        components: match opts.components {
+        components: match opts.components.writes(v.analysis.sweep().len()) {
             true => Some(NamedTable::create(
                 staging,
                 "components",
@@ -350,6 +403,7 @@ fn solve_single(
             .dynamics
             .is_some()
             .then(|| ExcitationSamples::new(&v.analysis)),
+        lste: signature_record(&v.analysis).map(|_| Vec::with_capacity(v.analysis.sweep().len())),
     };
     if let Some(j) = json.as_mut() {
         json_context(j.begin_variant(1, ""))?;
@@ -371,9 +425,13 @@ fn solve_single(
         json_context(j.end_variant(&v.analysis, &r.summary, &r.warnings, &v.spec))?;
     }
     let fault = match sinks.passes {
-        Some(t) => Some(write_faults(v, t, &r, staging)?),
+        Some(t) => Some(write_faults(v, t, &r, staging, sinks.lste.is_some())?),
         None => None,
     };
+    if let (Some(lste), Some(record)) = (&sinks.lste, signature_record(&v.analysis)) {
+        let healthy = fault.as_ref().and_then(|f| f.healthy_lste.as_deref());
+        crate::signatures_out::write_quasi_static(staging, tables, &record, lste, healthy)?;
+    }
     Ok(Single {
         result: r,
         fault,
@@ -387,8 +445,9 @@ fn write_faults(
     passes: PassTracker,
     r: &VariantResult,
     staging: &Folder,
+    lste: bool,
 ) -> Result<FaultComparison, Failure> {
-    let cmp = faults_out::compare(v, passes)?;
+    let cmp = faults_out::compare(v, passes, lste)?;
     faults_out::write_csv(staging.create("faults.csv")?, r, &cmp).context("writing faults.csv")?;
     faults_out::write_summary(staging.create("faults_summary.json")?, &v.analysis, r, &cmp)
         .context("writing faults_summary.json")?;
@@ -549,6 +608,10 @@ pub fn run(
     let mut outcome = solve_into(loaded, opts, &staging.root(), progress)?;
     outcome.files = staging.files().context("listing the results")?;
     outcome.notes = staging.commit("gearmesh run")?;
+    if loaded.study.is_none() {
+        let n = loaded.variants[0].analysis.sweep().len();
+        outcome.notes.extend(opts.components.lean_note(n));
+    }
     Ok(outcome)
 }
 
@@ -596,8 +659,16 @@ pub fn solve_into(
         Some(study) => Some(run_tolerance(first, study, opts, folder, progress)?),
         None => None,
     };
+    let healthy = fault.as_ref().and_then(|f| f.healthy_excitation.clone());
     let dynamics = match (&first.spec.dynamics, excitation) {
-        (Some(d), Some(x)) => Some(crate::dynamics_out::run(first, d, x, folder)?),
+        (Some(d), Some(x)) => Some(crate::dynamics_out::run(
+            first,
+            d,
+            x,
+            healthy,
+            folder,
+            opts.format.tables(),
+        )?),
         _ => None,
     };
     let outcome = RunOutcome {

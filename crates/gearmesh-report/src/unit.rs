@@ -191,7 +191,7 @@ pub fn solve_stages(
             Ok(())
         })?;
         let dynamics = match (&v.spec.dynamics, x) {
-            (Some(d), Some(x)) => Some(crate::dynamics_out::solve(&v.analysis, d, x)?),
+            (Some(d), Some(x)) => Some(crate::dynamics_out::solve(&v.analysis, d, x, None)?),
             _ => None,
         };
         out.push(StageSolve { result, dynamics });
@@ -526,7 +526,7 @@ mod tests {
         assert!((u.stages[1].variants[0].analysis.torque() - 100.0).abs() < 1e-12);
         let mut opts = RunOptions::new(tmp.path().join("out"));
         opts.plots = false;
-        opts.components = false;
+        opts.components = run::Components::Never;
         let o = run_unit(&u, &opts, &mut ()).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(
             o.files,

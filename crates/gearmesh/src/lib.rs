@@ -54,6 +54,7 @@ pub mod monte_carlo;
 pub mod numerics;
 pub mod planetary;
 pub mod problems;
+pub mod signatures;
 pub mod solver;
 pub mod spec;
 pub mod stiffness;

@@ -62,14 +62,25 @@ class Result:
         torque, force, settings, geometry, warnings, input, version)."""
     @property
     def warnings(self) -> List[str]:
-        """The warning messages of the run."""
+        """The warnings of the run: each a ``gearmesh.RunWarning`` (a str, the message) with its
+        ``code`` as in summary.json."""
+    k_mesh_n_per_m: npt.NDArray[np.float64]
+    """K_mesh (N/m), shape (N,) (``k_mesh`` under the name with its unit)."""
+    nste_um: npt.NDArray[np.float64]
+    """NSTE (µm), shape (N,)."""
+    lste_um: npt.NDArray[np.float64]
+    """LSTE (µm), shape (N,)."""
+    force_n: npt.NDArray[np.float64]
+    """Contact force of each pair (N), shape (N, P)."""
+    s_mm: npt.NDArray[np.float64]
+    """Position of each pair on the line of action (mm from N1), shape (N, P)."""
     def to_pandas(self) -> Any:
         """The CLI's mesh.csv as a pandas.DataFrame (columns with units: angle_deg,
         k_mesh_n_per_m, nste_um, lste_um, loaded_pairs, s{k}_mm, f{k}_n, lsr{k}; NaN outside
         the zone). ImportError without pandas."""
     @property
     def components(self) -> Any:
-        """The CLI's components.csv as a pandas.DataFrame."""
+        """The CLI's components.csv as a pandas.DataFrame indexed by (angle_deg, pair, slice)."""
     def fourier(self, n: int) -> Dict[str, Any]:
         """The first n harmonics of K_mesh, NSTE, LSTE over a mesh cycle with torque_nm and
         mesh_force_n (the CLI's fourier.json entry)."""
@@ -123,7 +134,7 @@ class GearPair:
 def default_config() -> Dict[str, Any]:
     """The built-in default case as a dict with the keys of the TOML input file."""
 
-def run(config: Config = None) -> Any:
+def run(config: Config = None, warn: bool = True) -> Any:
     """Solves ``config`` as ``gearmesh run`` does (a Result, or a dict for a study: see
     ``gearmesh.run``)."""
 
@@ -131,7 +142,7 @@ def _result_from_state(state: Dict[str, Any]) -> Result: ...
 
 class Dynamics:
     """A dynamic run: per-speed arrays of shape (S,) and the time history, shape (T,), of the
-    speed ``history_speed_rpm`` (SI units unless the name says otherwise)."""
+    speed ``history_speed_rpm``; every name carries its unit."""
 
     speed_rpm: npt.NDArray[np.float64]
     """Pinion speeds (rpm)."""
@@ -153,18 +164,36 @@ class Dynamics:
     """Whether each speed reached the steady state before the cap."""
     history_speed_rpm: float
     """The speed of the time history (rpm)."""
+    fm0: npt.NDArray[np.float64]
+    """FM0 of each speed's DTE: peak-to-peak over the sum of the mesh-harmonic amplitudes."""
+    fm4: npt.NDArray[np.float64]
+    """FM4: kurtosis of the DTE's difference signal (NaN without a residual)."""
+    na4: npt.NDArray[np.float64]
+    """NA4: kurtosis of the DTE's residual signal (NaN without a residual)."""
+    sideband_level_pinion: npt.NDArray[np.float64]
+    """Sum of the pinion-rate sidebands f_m ± k f_r (k ≤ 10) over the amplitude at f_m."""
+    sideband_level_gear: npt.NDArray[np.float64]
+    """The same for the gear-rate sidebands."""
     time_s: npt.NDArray[np.float64]
     """Time in the recorded steady state (s)."""
-    dte: npt.NDArray[np.float64]
-    """Dynamic transmission error (m)."""
-    lste: npt.NDArray[np.float64]
-    """Quasi-static LSTE at the same angles (m)."""
-    mesh_force: npt.NDArray[np.float64]
+    dte_um: npt.NDArray[np.float64]
+    """Dynamic transmission error (µm)."""
+    lste_um: npt.NDArray[np.float64]
+    """Quasi-static LSTE at the same angles (µm)."""
+    mesh_force_n: npt.NDArray[np.float64]
     """Dynamic mesh force (N)."""
+    dte_residual_um: npt.NDArray[np.float64]
+    """The DTE's residual signal (mesh harmonics and shaft orders 1, 2 removed; µm)."""
+    dte_difference_um: npt.NDArray[np.float64]
+    """The DTE's difference signal (first-order sidebands removed too; µm)."""
     contact: npt.NDArray[np.int8]
     """Contact state: 1 drive side, 0 separated, -1 back side."""
     summary: Dict[str, Any]
     """Model, natural frequencies, resonance speeds, ISO 6336-1 facts, per-speed results."""
+    def spectra(self) -> Any:
+        """Every speed's order spectra (pandas DataFrame indexed by speed_rpm, order)."""
+    def sidebands(self) -> Any:
+        """Every speed's sidebands (pandas DataFrame indexed by speed_rpm, shaft, mesh_harmonic, sideband)."""
 
 def dynamics(
     config: Config = None, speed_rpm: Union[float, Sequence[float], None] = None

@@ -18,6 +18,8 @@ import warnings
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Iterable, List, Optional, Tuple
 
+from ._warnings import BatchWarning, collect
+
 
 class DesignFailure:
     """A design of a :func:`run_many` batch that failed: its ``index`` in ``configs``, the
@@ -54,6 +56,12 @@ class BatchResult(list):
     def results(self) -> List[Any]:
         return [r for r in self if not isinstance(r, DesignFailure)]
 
+    @property
+    def warnings(self) -> List[BatchWarning]:
+        """Every distinct warning of the batch once, with its code and how many designs gave
+        it (``count``, ``designs``)."""
+        return collect(r if not isinstance(r, DesignFailure) else None for r in self)
+
     def summary(self, most: int = 10) -> str:
         fails = self.failures
         if not fails:
@@ -73,10 +81,12 @@ class BatchResult(list):
 def _run_one(config: Any) -> Tuple[bool, Any]:
     """(True, result) or (False, exception): a failure travels back as data, so a Dask batch
     or a thread pool keeps every other design's result."""
-    from . import run
+    from ._gearmesh import run as _run
+    from ._study import wrap
 
     try:
-        return True, run(config)
+        # The batch raises each distinct warning once (run_many), not once per design.
+        return True, wrap(_run(config, False))
     except (ValueError, RuntimeError, OSError, TypeError) as e:
         return False, e
 
@@ -93,6 +103,10 @@ def run_many(
     ``client``: a ``dask.distributed.Client``; the designs then run as Dask tasks on its
     cluster (give paths only when every worker sees the same files; dicts and TOML text travel
     with the task). ``workers``: threads without a client (default: the CPU count).
+
+    Every distinct warning of the designs is raised once as a ``GearmeshWarning`` (its code,
+    message and the number of designs that gave it; ``BatchResult.warnings`` lists them), on
+    the caller's side also for a Dask batch.
 
     ``on_error``: ``"collect"`` (default) keeps each failing design as a :class:`DesignFailure`
     at its index and warns once with the summary of the failures (``RuntimeWarning``);
@@ -111,6 +125,12 @@ def run_many(
         with ThreadPoolExecutor(max_workers=max(1, min(n, len(configs) or 1))) as pool:
             outcomes = list(pool.map(_run_one, configs))
     batch = BatchResult(r if ok else DesignFailure(i, r) for i, (ok, r) in enumerate(outcomes))
+    # The designs' warnings, raised here on the caller's side (for a Dask batch: on the client,
+    # after the gather), once per distinct warning with the number of designs that gave it.
+    from . import GearmeshWarning
+
+    for w in batch.warnings:
+        warnings.warn(f"{w} of {len(batch)}", GearmeshWarning, stacklevel=2)
     if batch.failures:
         if on_error == "raise":
             batch.raise_first()
