@@ -1,7 +1,8 @@
 //! Every input key, figure and output file the README and `docs/` name exists: the keys in the
 //! engine's key table, the figures and files in the folders of real runs (the default case,
 //! exports, JSON and Parquet, a speed sweep and a single speed, a cracked revolution, a
-//! tolerance study, a torque study, a helical pair, a gear unit, a tooth outline, an import).
+//! tolerance study, a torque study, a helical pair, a gear unit, a planetary set, a tooth outline,
+//! an import).
 //! A renamed or removed output fails here until the documents follow.
 
 mod common;
@@ -159,6 +160,7 @@ fn produced() -> BTreeSet<String> {
             "--tooth-outline".into(),
             "k".into(),
         ],
+        vec!["run".into(), ex("planetary.toml"), "-o".into(), "m".into()],
         vec![
             "import".into(),
             ex("two_stage_unit.rexs"),
