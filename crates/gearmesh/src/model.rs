@@ -7,7 +7,9 @@ use crate::geometry::extended::{approaching_corner, involute_start_roll, leaving
 use crate::geometry::{GearPair, Side};
 use crate::numerics::chebyshev::VectorChebyshev;
 use crate::numerics::quadrature::{AdaptiveGaussKronrod, GradedGaussLegendre};
-use crate::solver::{ContactVec, Solution, SolveError, SolverOptions, StopReason, Strategy};
+use crate::solver::{
+    ContactVec, Jacobian, Solution, SolveError, SolverOptions, StopReason, Strategy,
+};
 use crate::stiffness::beam::BeamCompliance;
 use crate::stiffness::coupling::{
     adjacent_pair_coupling, CouplingCoefficients, CouplingSide, ToothLoad,
@@ -292,6 +294,8 @@ impl PreparedPair {
             )));
             // Tens of contacts: the primal–dual active set (docs/model.md §22.3).
             out.solver.strategy = Strategy::PrimalDual;
+            // One factorisation per active set: the chord steps (docs/model.md §22.3).
+            out.solver.jacobian = Jacobian::Frozen;
         }
         if settings.coupling && settings.evaluation == Evaluation::Interpolated {
             let (lo, hi) = (domain.0, domain.1 - out.pair.base_pitch);

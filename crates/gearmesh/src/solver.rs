@@ -16,7 +16,7 @@
 
 use smallvec::SmallVec;
 
-use crate::numerics::dense::solve_flat;
+use crate::numerics::dense::{solve_flat, BorderedBlocks, Lu};
 use crate::stiffness::hertz::ContactLaw;
 
 /// Contacts stored inline (no allocation) before a small vector spills to the heap: four tooth
@@ -44,6 +44,9 @@ type Matrix = SmallVec<[f64; (INLINE_CONTACTS + 1) * (INLINE_CONTACTS + 1)]>;
 /// digit, loose enough to be reached from every start in double precision.
 pub const SOLVE_TOLERANCE: f64 = 1e-12;
 
+/// The residual the chord steps of [`Jacobian::Frozen`] reach, as a fraction of the tolerance.
+pub const CHORD_MARGIN: f64 = 0.01;
+
 /// How the active set changes with more than two contacts (docs/model.md §18, §22.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Strategy {
@@ -61,11 +64,32 @@ pub enum Strategy {
     PrimalDual,
 }
 
+/// How the Newton steps of one active set are solved (docs/model.md §22.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Jacobian {
+    /// The Jacobian at every iterate, factored anew each step (quadratic convergence).
+    #[default]
+    Exact,
+    /// The chord (simplified Newton) method: the bordered matrix [C + E₀, −1; 1ᵀ, 0] with
+    /// E₀ = diag(dδ_h/dF) at the start forces is factored once per active set; its first solve
+    /// is the tangent start (Newton's step in the forces from the start), every later step
+    /// Δz = E₀ y with [C + E₀, −1; 1ᵀ, 0] y = −r (linear convergence, rate ≈ the change of
+    /// dδ_h/dF over the iteration relative to the compliance; Kelley, *Solving Nonlinear
+    /// Equations with Newton's Method*, SIAM 2003). The matrix is factored as its block lower
+    /// triangle over the tooth pairs ([`BorderedBlocks`], docs/model.md §22.3). A step that the
+    /// line search rejects or that reduces the residual less than fourfold refactors at the
+    /// current forces (block-wise, then whole), then falls back to the exact Jacobian. The
+    /// steps go on to [`CHORD_MARGIN`] × the tolerance.
+    Frozen,
+}
+
 /// Limits of the equilibrium solve (named, with the defaults the engine uses).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverOptions {
     /// How the active set changes with more than two contacts.
     pub strategy: Strategy,
+    /// How the Newton steps of one active set are solved.
+    pub jacobian: Jacobian,
     /// Scaled residual to reach ([`SOLVE_TOLERANCE`]).
     pub tolerance: f64,
     /// Newton iterations per active set (100: the damped Newton converges quadratically in
@@ -84,6 +108,7 @@ impl Default for SolverOptions {
     fn default() -> Self {
         Self {
             strategy: Strategy::SingleChange,
+            jacobian: Jacobian::Exact,
             tolerance: SOLVE_TOLERANCE,
             max_newton_iterations: 100,
             max_bracket_iterations: 200,
@@ -411,52 +436,176 @@ impl<L: ContactLaw> Problem<'_, L> {
     /// its secant compliance at the current share (exact for linear contact).
     fn secant_guess(&self, idx: &[usize], guess: &[f64]) -> ContactVec<f64> {
         let m = idx.len();
+        let (mut a, mut b) = self.bordered(
+            idx,
+            |i, share| (self.laws[i].secant(share), -self.deviation[i]),
+            guess,
+        );
+        if solve_flat(&mut a, &mut b, m + 1) {
+            b
+        } else {
+            self.equal_shares(m)
+        }
+    }
+
+    /// F/m on each of m contacts, δ = 0.
+    fn equal_shares(&self, m: usize) -> ContactVec<f64> {
+        let mut f: ContactVec<f64> = smallvec::smallvec![self.force / m as f64; m + 1];
+        f[m] = 0.0;
+        f
+    }
+
+    /// The bordered matrix [C + E, −1; 1ᵀ, 0] of the active set `idx` (row-major, (m + 1)²)
+    /// and its right-hand side (b_k, F), with (E_k, b_k) = `diag(i, share)` at each contact's
+    /// share of `guess` (at least F/m · 10⁻²).
+    fn bordered(
+        &self,
+        idx: &[usize],
+        diag: impl Fn(usize, f64) -> (f64, f64),
+        guess: &[f64],
+    ) -> (Matrix, ContactVec<f64>) {
+        let m = idx.len();
         let dim = m + 1;
         let mut a: Matrix = smallvec::smallvec![0.0; dim * dim];
         let mut b: ContactVec<f64> = smallvec::smallvec![0.0; dim];
         for (k, &i) in idx.iter().enumerate() {
             let share = guess[i].max(self.force / m as f64 * 1e-2);
-            let secant = self.laws[i].secant(share);
+            let (e, rhs) = diag(i, share);
             for (l, &j) in idx.iter().enumerate() {
                 a[k * dim + l] = if k == l {
-                    self.compliance[i] + secant
+                    self.compliance[i] + e
                 } else {
                     self.c(i, j)
                 };
             }
             a[k * dim + m] = -1.0;
             a[m * dim + k] = 1.0;
-            b[k] = -self.deviation[i];
+            b[k] = rhs;
         }
         b[m] = self.force;
-        if solve_flat(&mut a, &mut b, dim) {
-            b
+        (a, b)
+    }
+
+    /// The tangent start of [`Jacobian::Frozen`]: Newton's step in the forces from the shares
+    /// of `guess`, (C + E₀) F − δ = −e − δ_h(F₀) + E₀ F₀ with E₀ = dδ_h/dF(F₀) (the secant start
+    /// for a linear law), with the block lower-triangular chord matrix, and its factors.
+    fn tangent_guess(&self, idx: &[usize], guess: &[f64]) -> Option<(ContactVec<f64>, Chord)> {
+        let (chord, mut b) = self.chord(idx, guess, true)?;
+        chord.solve(&mut b);
+        Some((b, chord))
+    }
+
+    /// The chord matrix of the active set `idx` at the shares of `forces` (indexed by contact),
+    /// factored whole or (`blocked`, with more than one run) as its block lower triangle, and
+    /// the right-hand side of the tangent start there.
+    fn chord(
+        &self,
+        idx: &[usize],
+        forces: &[f64],
+        blocked: bool,
+    ) -> Option<(Chord, ContactVec<f64>)> {
+        let m = idx.len();
+        let tangent = |i: usize, share: f64| {
+            let e = self.laws[i].slope(share);
+            (
+                e,
+                -self.deviation[i] - self.laws[i].deflection(share) + e * share,
+            )
+        };
+        let runs = if blocked {
+            self.coupled_runs(idx)
         } else {
-            let mut f: ContactVec<f64> = smallvec::smallvec![self.force / m as f64; dim];
-            f[m] = 0.0;
-            f
+            ContactVec::new()
+        };
+        if runs.len() <= 1 {
+            let (a, b) = self.bordered(idx, tangent, forces);
+            let slopes = (0..m)
+                .map(|k| a[k * (m + 1) + k] - self.compliance[idx[k]])
+                .collect();
+            let lu = Lu::new(a.into_vec(), m + 1)?;
+            return Some((
+                Chord {
+                    factors: Factors::Whole(lu),
+                    slopes,
+                },
+                b,
+            ));
         }
+        let (slopes, mut b): (ContactVec<f64>, ContactVec<f64>) = idx
+            .iter()
+            .map(|&i| tangent(i, forces[i].max(self.force / m as f64 * 1e-2)))
+            .unzip();
+        b.push(self.force);
+        let entry = |k: usize, l: usize| {
+            if k == l {
+                self.compliance[idx[k]] + slopes[k]
+            } else {
+                self.c(idx[k], idx[l])
+            }
+        };
+        let blocks = BorderedBlocks::new(entry, m, &runs)?;
+        Some((
+            Chord {
+                factors: Factors::Blocks(blocks),
+                slopes,
+            },
+            b,
+        ))
+    }
+
+    /// The runs of the active set `idx` whose neighbours are strongly coupled,
+    /// |C_kl| ≥ 0.3 √(c_k c_l) (the slices of one tooth pair under the Pasternak coupling; a
+    /// sliced mesh lists a tooth pair's slices together): the first index of each run. The
+    /// block chord matrix keeps the coupling within runs (a tooth pair) and that of each run
+    /// on the later ones, and leaves out the weaker coupling of a run on the earlier ones (the
+    /// gear bodies', block Gauss–Seidel).
+    fn coupled_runs(&self, idx: &[usize]) -> ContactVec<usize> {
+        let mut starts: ContactVec<usize> = ContactVec::new();
+        starts.push(0);
+        for k in 1..idx.len() {
+            let (i, j) = (idx[k - 1], idx[k]);
+            let strong = 0.3 * (self.compliance[i] * self.compliance[j]).sqrt();
+            if self.c(i, j).abs() < strong || self.c(j, i).abs() < strong {
+                starts.push(k);
+            }
+        }
+        starts
+    }
+
+    /// The chord matrix (`blocked` or whole) at the forces `f` of the active set `idx` (`f[k]`
+    /// on contact idx[k]).
+    fn chord_at(&self, idx: &[usize], f: &[f64], blocked: bool) -> Option<Chord> {
+        let mut all: SmallVec<[f64; 64]> = smallvec::smallvec![0.0; self.len()];
+        for (k, &i) in idx.iter().enumerate() {
+            all[i] = f[k];
+        }
+        self.chord(idx, &all, blocked).map(|(c, _)| c)
     }
 
     /// Residuals, forces, dF/dz, the largest scaled residual and the sum of squared scaled
     /// residuals at the deflections z (δ last).
     fn residuals(&self, idx: &[usize], z: &[f64], scale: f64) -> Residuals {
-        let m = idx.len();
+        let (m, n) = (idx.len(), self.len());
         let mut f: ContactVec<f64> = smallvec::smallvec![0.0; m];
         let mut df: ContactVec<f64> = smallvec::smallvec![0.0; m];
+        // The forces on every contact (0 off the set): the coupling sum runs over whole rows.
+        let mut all: SmallVec<[f64; 64]> = smallvec::smallvec![0.0; n];
         for (k, &i) in idx.iter().enumerate() {
             (f[k], df[k]) = self.laws[i].force(z[k]);
+            all[i] = f[k];
         }
         let mut r: ContactVec<f64> = smallvec::smallvec![0.0; m + 1];
         let (mut max, mut squares) = (0.0_f64, 0.0);
         let mut total = 0.0;
         let dscale = scale + z[m].abs();
         for (k, &i) in idx.iter().enumerate() {
+            let row = &self.coupling[i * n..i * n + n];
             let mut v = self.compliance[i] * f[k] + z[k] + self.deviation[i] - z[m];
-            for (l, &j) in idx.iter().enumerate() {
-                if l != k {
-                    v += self.c(i, j) * f[l];
-                }
+            for (c, fl) in row[..i].iter().zip(&all[..i]) {
+                v += c * fl;
+            }
+            for (c, fl) in row[i + 1..].iter().zip(&all[i + 1..]) {
+                v += c * fl;
             }
             r[k] = v;
             max = max.max(v.abs() / dscale);
@@ -475,9 +624,61 @@ impl<L: ContactLaw> Problem<'_, L> {
         }
     }
 
+    /// Newton's step at `at` with the exact Jacobian [C D + I, −1; dFᵀ, 0] (D = diag dF/dz);
+    /// None when it is singular.
+    fn newton_step(&self, idx: &[usize], at: &Residuals) -> Option<ContactVec<f64>> {
+        let m = idx.len();
+        let dim = m + 1;
+        let mut jac: Matrix = smallvec::smallvec![0.0; dim * dim];
+        for (k, &i) in idx.iter().enumerate() {
+            for (l, &j) in idx.iter().enumerate() {
+                jac[k * dim + l] = if k == l {
+                    self.compliance[i] * at.df[l] + 1.0
+                } else {
+                    self.c(i, j) * at.df[l]
+                };
+            }
+            jac[k * dim + m] = -1.0;
+            jac[m * dim + k] = at.df[k];
+        }
+        let mut step: ContactVec<f64> = at.r.iter().map(|v| -v).collect();
+        solve_flat(&mut jac, &mut step, dim).then_some(step)
+    }
+
+    /// The line search of `strategy` along `step` from z (Armijo on the largest or on the
+    /// squared scaled residuals, halving up to 60 times); the accepted point, if any.
+    fn line_search(
+        &self,
+        idx: &[usize],
+        z: &[f64],
+        at: &Residuals,
+        step: &[f64],
+        scale: f64,
+        options: &SolverOptions,
+    ) -> Option<(ContactVec<f64>, Residuals)> {
+        let mut t = 1.0;
+        for _ in 0..60 {
+            let trial: ContactVec<f64> = z.iter().zip(step).map(|(zk, sk)| zk + t * sk).collect();
+            let next = self.residuals(idx, &trial, scale);
+            let descent = match options.strategy {
+                Strategy::SingleChange => {
+                    next.max.is_finite() && next.max < at.max * (1.0 - 1e-4 * t)
+                }
+                Strategy::PrimalDual => {
+                    next.squares.is_finite() && next.squares <= at.squares * (1.0 - 2e-4 * t)
+                }
+            };
+            if descent || (next.squares.is_finite() && next.max <= options.tolerance) {
+                return Some((trial, next));
+            }
+            t *= 0.5;
+        }
+        None
+    }
+
     /// Solves the equalities of the active set `set` (loaded contacts) by damped Newton in the
-    /// contact deflections z_i, starting from the secant-linear solution seeded by `f0`; the
-    /// line search of `strategy` (Armijo on the largest or on the squared residuals).
+    /// contact deflections z_i, starting from the secant-linear solution seeded by `f0` (the
+    /// tangent start and chord steps with [`Jacobian::Frozen`]); the line search of `strategy`.
     fn solve_equalities(
         &self,
         set: &[bool],
@@ -490,64 +691,72 @@ impl<L: ContactLaw> Problem<'_, L> {
         if m == 0 {
             return None;
         }
-        let dim = m + 1;
         // Unknowns: z_k (k < m) and δ (index m).
-        let guess = self.secant_guess(&idx, f0);
-        let mut z: ContactVec<f64> = smallvec::smallvec![0.0; dim];
+        let (guess, mut chord) = match options.jacobian {
+            Jacobian::Exact => (self.secant_guess(&idx, f0), None),
+            Jacobian::Frozen => match self.tangent_guess(&idx, f0) {
+                Some((g, c)) => (g, Some(c)),
+                None => (self.equal_shares(m), None),
+            },
+        };
+        let mut z: ContactVec<f64> = smallvec::smallvec![0.0; m + 1];
         for (k, &i) in idx.iter().enumerate() {
             let fk = guess[k];
             z[k] = self.laws[i].deflection(fk.abs()).copysign(fk);
         }
         z[m] = guess[m];
         let mut at = self.residuals(&idx, &z, scale);
-        let mut iterations = 0;
+        let (mut iterations, mut refactored) = (0, 0);
+        // The chord converges linearly and would stop just below the tolerance, where Newton's
+        // last step lands far below it: it goes two digits further (CHORD_MARGIN).
+        let target = match options.jacobian {
+            Jacobian::Exact => options.tolerance,
+            Jacobian::Frozen => options.tolerance * CHORD_MARGIN,
+        };
+        let options = &SolverOptions {
+            tolerance: target,
+            ..*options
+        };
         while at.max > options.tolerance && iterations < options.max_newton_iterations {
             iterations += 1;
-            let mut jac: Matrix = smallvec::smallvec![0.0; dim * dim];
-            for (k, &i) in idx.iter().enumerate() {
-                for (l, &j) in idx.iter().enumerate() {
-                    jac[k * dim + l] = if k == l {
-                        self.compliance[i] * at.df[l] + 1.0
-                    } else {
-                        self.c(i, j) * at.df[l]
-                    };
-                }
-                jac[k * dim + m] = -1.0;
-                jac[m * dim + k] = at.df[k];
-            }
-            let mut step: ContactVec<f64> = at.r.iter().map(|v| -v).collect();
-            if !solve_flat(&mut jac, &mut step, dim) {
-                // Singular Jacobian (every z at 0): nudge the z up and retry.
-                for (k, &i) in idx.iter().enumerate() {
-                    let nudge = self.laws[i].deflection(self.force / m as f64) * 1e-3;
-                    z[k] = z[k].abs().max(nudge);
-                }
-                at = self.residuals(&idx, &z, scale);
-                continue;
-            }
-            let mut t = 1.0;
-            let mut accepted = false;
-            for _ in 0..60 {
-                let trial: ContactVec<f64> =
-                    z.iter().zip(&step).map(|(zk, sk)| zk + t * sk).collect();
-                let next = self.residuals(&idx, &trial, scale);
-                let descent = match options.strategy {
-                    Strategy::SingleChange => {
-                        next.max.is_finite() && next.max < at.max * (1.0 - 1e-4 * t)
+            let step = match &chord {
+                Some(c) => c.step(&at.r),
+                None => match self.newton_step(&idx, &at) {
+                    Some(step) => step,
+                    None => {
+                        // Singular Jacobian (every z at 0): nudge the z up and retry.
+                        for (k, &i) in idx.iter().enumerate() {
+                            let nudge = self.laws[i].deflection(self.force / m as f64) * 1e-3;
+                            z[k] = z[k].abs().max(nudge);
+                        }
+                        at = self.residuals(&idx, &z, scale);
+                        continue;
                     }
-                    Strategy::PrimalDual => {
-                        next.squares.is_finite() && next.squares <= at.squares * (1.0 - 2e-4 * t)
-                    }
+                },
+            };
+            let before = at.max;
+            let accepted = match self.line_search(&idx, &z, &at, &step, scale, options) {
+                Some(next) => {
+                    (z, at) = next;
+                    true
+                }
+                None if chord.is_none() => break,
+                None => false,
+            };
+            // A chord step rejected or slow (gaining less than 4×, the first from the start
+            // nothing): the chord matrix at the current forces, block-wise, then whole, then
+            // the exact Jacobian.
+            let slow = at.max
+                > if iterations == 1 {
+                    before
+                } else {
+                    0.25 * before
                 };
-                if descent || (next.squares.is_finite() && next.max <= options.tolerance) {
-                    (z, at) = (trial, next);
-                    accepted = true;
-                    break;
-                }
-                t *= 0.5;
-            }
-            if !accepted {
-                break;
+            if chord.is_some() && (!accepted || slow) {
+                refactored += 1;
+                chord = (refactored <= 2)
+                    .then(|| self.chord_at(&idx, &at.f, refactored == 1))
+                    .flatten();
             }
         }
         let mut forces: ContactVec<f64> = smallvec::smallvec![0.0; self.len()];
@@ -794,6 +1003,39 @@ struct Residuals {
     df: ContactVec<f64>,
     max: f64,
     squares: f64,
+}
+
+/// The factored bordered matrix of [`Jacobian::Frozen`] and its E₀ = dδ_h/dF at the start.
+struct Chord {
+    factors: Factors,
+    slopes: ContactVec<f64>,
+}
+
+/// The factors of a chord matrix: the whole bordered matrix, or its block lower triangle (the
+/// blocks the runs of strongly coupled contacts, [`Problem::coupled_runs`]) with the border.
+enum Factors {
+    Whole(Lu),
+    Blocks(BorderedBlocks),
+}
+
+impl Chord {
+    /// Solves the chord matrix's system in place.
+    fn solve(&self, b: &mut [f64]) {
+        match &self.factors {
+            Factors::Whole(lu) => lu.solve(b),
+            Factors::Blocks(blocks) => blocks.solve(b),
+        }
+    }
+
+    /// The chord step at the residuals r: [C + E₀, −1; 1ᵀ, 0] y = −r, Δz_k = E₀_k y_k, Δδ = y_m.
+    fn step(&self, r: &[f64]) -> ContactVec<f64> {
+        let mut y: ContactVec<f64> = r.iter().map(|v| -v).collect();
+        self.solve(&mut y);
+        for (yk, e) in y.iter_mut().zip(&self.slopes) {
+            *yk *= e;
+        }
+        y
+    }
 }
 
 /// What an active-set search spent: Newton iterations, sets tried, best residual.

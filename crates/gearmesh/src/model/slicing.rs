@@ -166,41 +166,47 @@ fn tooth_thickness_normal(pair: &GearPair, side: Side) -> f64 {
 
 /// The inverse of the symmetric tridiagonal stiffness matrix K = diag(1/c_j) + Σ k_j (e_j −
 /// e_{j+1})(e_j − e_{j+1})ᵀ of a chain of n springs to ground (compliance c_j) coupled by springs
-/// k_j between j and j + 1, row-major n × n (Thomas algorithm, one column at a time). K is
-/// diagonally dominant with a positive diagonal, so the elimination needs no pivoting.
+/// k_j between j and j + 1, row-major n × n, in O(n²) multiplications and O(n) divisions.
+///
+/// With K = tridiag(−k_{j−1}, a_j, −k_j), the pivots of the elimination from the top,
+/// δ_0 = a_0, δ_j = a_j − k_{j−1}²/δ_{j−1}, and from the bottom, d_{n−1} = a_{n−1},
+/// d_j = a_j − k_j²/d_{j+1}, give the diagonal (K⁻¹)_jj = 1/(δ_j + d_j − a_j) and, along row j,
+/// (K⁻¹)_{j,i+1} = (K⁻¹)_{j,i} k_i/d_{i+1} right of it and (K⁻¹)_{j,i−1} = (K⁻¹)_{j,i}
+/// k_{i−1}/δ_{i−1} left of it (G. Meurant, SIAM J. Matrix Anal. Appl. 13 (1992) 707–728).
+/// K is diagonally dominant with a positive diagonal, so every pivot is positive and every
+/// ratio in (0, 1): no pivoting, no overflow.
 pub fn chain_compliance(ground: &[f64], links: &[f64]) -> Vec<f64> {
     let n = ground.len();
-    let mut diag: Vec<f64> = ground.iter().map(|c| 1.0 / c).collect();
-    for (j, &k) in links.iter().enumerate().take(n.saturating_sub(1)) {
-        diag[j] += k;
-        diag[j + 1] += k;
+    let link = |j: usize| if j + 1 < n { links[j] } else { 0.0 };
+    let diag: Vec<f64> = (0..n)
+        .map(|j| 1.0 / ground[j] + link(j) + if j > 0 { link(j - 1) } else { 0.0 })
+        .collect();
+    let mut top = diag.clone();
+    for j in 1..n {
+        top[j] -= link(j - 1) * link(j - 1) / top[j - 1];
     }
-    let off: Vec<f64> = (0..n.saturating_sub(1)).map(|j| -links[j]).collect();
-    // Forward elimination of the matrix once: modified diagonal d'_j and multipliers.
-    let mut dp = vec![0.0; n];
-    let mut mult = vec![0.0; n];
-    for j in 0..n {
-        dp[j] = diag[j];
-        if j > 0 {
-            mult[j] = off[j - 1] / dp[j - 1];
-            dp[j] -= mult[j] * off[j - 1];
-        }
+    let mut bottom = diag.clone();
+    for j in (0..n.saturating_sub(1)).rev() {
+        bottom[j] -= link(j) * link(j) / bottom[j + 1];
     }
+    // The ratios to the right (k_i/d_{i+1}) and to the left (k_{i−1}/δ_{i−1}) along a row.
+    let right: Vec<f64> = (0..n.saturating_sub(1))
+        .map(|i| link(i) / bottom[i + 1])
+        .collect();
+    let left: Vec<f64> = (0..n.saturating_sub(1)).map(|i| link(i) / top[i]).collect();
     let mut out = vec![0.0; n * n];
-    let mut x = vec![0.0; n];
-    for col in 0..n {
-        for (j, xj) in x.iter_mut().enumerate() {
-            *xj = if j == col { 1.0 } else { 0.0 };
+    for (j, row) in out.chunks_exact_mut(n).enumerate() {
+        let x = 1.0 / (top[j] + bottom[j] - diag[j]);
+        row[j] = x;
+        let mut v = x;
+        for (o, r) in row[j + 1..].iter_mut().zip(&right[j..]) {
+            v *= r;
+            *o = v;
         }
-        for j in 1..n {
-            x[j] -= mult[j] * x[j - 1];
-        }
-        x[n - 1] /= dp[n - 1];
-        for j in (0..n - 1).rev() {
-            x[j] = (x[j] - off[j] * x[j + 1]) / dp[j];
-        }
-        for j in 0..n {
-            out[j * n + col] = x[j];
+        v = x;
+        for (o, l) in row[..j].iter_mut().zip(&left[..j]).rev() {
+            v *= l;
+            *o = v;
         }
     }
     out
@@ -360,10 +366,15 @@ impl PreparedPair {
                     let s_full: Vec<f64> = (0..n)
                         .map(|j| group.load_point(self, sl, &pairs, side, j))
                         .collect();
-                    let ground: Vec<f64> = s_full
-                        .iter()
-                        .zip(&sl.centres)
-                        .map(|(&s, &y)| nf * tooth(side, k, y, s).total())
+                    // A slice in contact has its teeth's compliances already (× n).
+                    let ground: Vec<f64> = (0..n)
+                        .map(|j| match index[j] {
+                            Some(i) => match side {
+                                Side::Pinion => pairs[i].pinion.total(),
+                                Side::Gear => pairs[i].gear.total(),
+                            },
+                            None => nf * tooth(side, k, sl.centres[j], s_full[j]).total(),
+                        })
                         .collect();
                     let rf = p.gear_on(side).root_radius;
                     let links: Vec<f64> = s_full
@@ -376,15 +387,6 @@ impl PreparedPair {
                     chain_compliance(&ground, &links)
                 };
                 let (cp, cg) = (chain(Side::Pinion), chain(Side::Gear));
-                let normalised = |c: &[f64]| {
-                    let mut t = c.to_vec();
-                    for row in t.chunks_mut(n) {
-                        let sum: f64 = row.iter().sum();
-                        row.iter_mut().for_each(|v| *v /= sum);
-                    }
-                    t
-                };
-                spread[g] = Some((normalised(&cp), normalised(&cg)));
                 for (ja, a) in index.iter().enumerate() {
                     let Some(a) = *a else { continue };
                     for (jb, b) in index.iter().enumerate() {
@@ -397,6 +399,14 @@ impl PreparedPair {
                         }
                     }
                 }
+                let normalised = |mut t: Vec<f64>| {
+                    for row in t.chunks_mut(n) {
+                        let sum: f64 = row.iter().sum();
+                        row.iter_mut().for_each(|v| *v /= sum);
+                    }
+                    t
+                };
+                spread[g] = Some((normalised(cp), normalised(cg)));
             }
         }
         // Gear-body coupling between tooth pairs k and k + 1: the whole-face value at the slice
@@ -555,5 +565,48 @@ mod tests {
             let row: f64 = (0..5).map(|i| c[r * 5 + i]).sum();
             assert!((row - 2e-9).abs() < 1e-21, "{row}");
         }
+    }
+    /// The pivot form of the chain's inverse equals the dense inverse (Gaussian elimination of
+    /// K against each unit vector) for random chains: 1 to 40 slices, ground compliances and
+    /// links over six decades (links from 0, independent slices, to far stiffer than the ground).
+    #[test]
+    fn chain_compliance_equals_the_dense_inverse() {
+        use crate::numerics::dense::solve_flat;
+        use proptest::prelude::*;
+        let case = (1usize..41, any::<u64>());
+        proptest!(ProptestConfig::with_cases(200), |((n, seed) in case)| {
+            let mut state = seed | 1;
+            let mut next = || {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let ground: Vec<f64> = (0..n).map(|_| 1e-9 * 10f64.powf(2.0 * next() - 1.0)).collect();
+            let links: Vec<f64> = (1..n)
+                .map(|_| if next() < 0.1 { 0.0 } else { 1e9 * 10f64.powf(4.0 * next() - 2.0) })
+                .collect();
+            let c = chain_compliance(&ground, &links);
+            let mut k = vec![0.0; n * n];
+            for j in 0..n {
+                k[j * n + j] = 1.0 / ground[j];
+            }
+            for (j, &l) in links.iter().enumerate() {
+                k[j * n + j] += l;
+                k[(j + 1) * n + j + 1] += l;
+                k[j * n + j + 1] -= l;
+                k[(j + 1) * n + j] -= l;
+            }
+            let top = c.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for col in 0..n {
+                let mut a = k.clone();
+                let mut x: Vec<f64> = (0..n).map(|r| f64::from(u8::from(r == col))).collect();
+                prop_assert!(solve_flat(&mut a, &mut x, n));
+                for r in 0..n {
+                    let got = c[r * n + col];
+                    prop_assert!((got - x[r]).abs() <= 1e-12 * top, "n {n} ({r},{col}): {got} vs {}", x[r]);
+                }
+            }
+        });
     }
 }

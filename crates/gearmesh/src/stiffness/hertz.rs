@@ -47,14 +47,14 @@ pub enum ContactModel {
     Weber,
 }
 
-use crate::numerics::power::pow_09;
+use crate::numerics::power::{pow_09, pow_10_9};
 
 /// How the power is evaluated: the exponents the engine uses have cheaper forms than `powf`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 enum Exponent {
     /// κ = 1.
     One,
-    /// κ = 0.9: δ ∝ F^0.9 by [`pow_09`]; F = a^(10/9) = a·∛∛a.
+    /// κ = 0.9: δ ∝ F^0.9 by [`pow_09`]; F = a^(10/9) by [`pow_10_9`].
     NineTenths,
     /// Any other κ ∈ (0, 1).
     General,
@@ -163,7 +163,7 @@ impl ContactLaw for PowerLaw {
             Exponent::One => (z / self.c_h, 1.0 / self.c_h),
             _ if a == 0.0 => (0.0, 0.0),
             Exponent::NineTenths => {
-                let f = a * a.cbrt().cbrt();
+                let f = pow_10_9(a);
                 (f.copysign(z), 10.0 / 9.0 * f / a / self.c_h)
             }
             Exponent::General => {
