@@ -16,7 +16,7 @@
 
 use smallvec::SmallVec;
 
-use crate::numerics::dense::{solve_flat, BorderedBlocks, Lu};
+use crate::numerics::dense::{dot_from, solve_flat, BorderedBlocks, Lu};
 use crate::stiffness::hertz::ContactLaw;
 
 /// Contacts stored inline (no allocation) before a small vector spills to the heap: four tooth
@@ -458,6 +458,7 @@ impl<L: ContactLaw> Problem<'_, L> {
     /// The bordered matrix [C + E, −1; 1ᵀ, 0] of the active set `idx` (row-major, (m + 1)²)
     /// and its right-hand side (b_k, F), with (E_k, b_k) = `diag(i, share)` at each contact's
     /// share of `guess` (at least F/m · 10⁻²).
+    #[inline]
     fn bordered(
         &self,
         idx: &[usize],
@@ -600,13 +601,9 @@ impl<L: ContactLaw> Problem<'_, L> {
         let dscale = scale + z[m].abs();
         for (k, &i) in idx.iter().enumerate() {
             let row = &self.coupling[i * n..i * n + n];
-            let mut v = self.compliance[i] * f[k] + z[k] + self.deviation[i] - z[m];
-            for (c, fl) in row[..i].iter().zip(&all[..i]) {
-                v += c * fl;
-            }
-            for (c, fl) in row[i + 1..].iter().zip(&all[i + 1..]) {
-                v += c * fl;
-            }
+            let v = self.compliance[i] * f[k] + z[k] + self.deviation[i] - z[m];
+            let v = dot_from(v, &row[..i], &all[..i]);
+            let v = dot_from(v, &row[i + 1..], &all[i + 1..]);
             r[k] = v;
             max = max.max(v.abs() / dscale);
             squares += (v / dscale).powi(2);
@@ -626,6 +623,7 @@ impl<L: ContactLaw> Problem<'_, L> {
 
     /// Newton's step at `at` with the exact Jacobian [C D + I, −1; dFᵀ, 0] (D = diag dF/dz);
     /// None when it is singular.
+    #[inline]
     fn newton_step(&self, idx: &[usize], at: &Residuals) -> Option<ContactVec<f64>> {
         let m = idx.len();
         let dim = m + 1;
@@ -646,7 +644,10 @@ impl<L: ContactLaw> Problem<'_, L> {
     }
 
     /// The line search of `strategy` along `step` from z (Armijo on the largest or on the
-    /// squared scaled residuals, halving up to 60 times); the accepted point, if any.
+    /// squared scaled residuals, halving up to 60 times, any point within `target` accepted);
+    /// the accepted point, if any.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
     fn line_search(
         &self,
         idx: &[usize],
@@ -655,6 +656,7 @@ impl<L: ContactLaw> Problem<'_, L> {
         step: &[f64],
         scale: f64,
         options: &SolverOptions,
+        target: f64,
     ) -> Option<(ContactVec<f64>, Residuals)> {
         let mut t = 1.0;
         for _ in 0..60 {
@@ -668,7 +670,7 @@ impl<L: ContactLaw> Problem<'_, L> {
                     next.squares.is_finite() && next.squares <= at.squares * (1.0 - 2e-4 * t)
                 }
             };
-            if descent || (next.squares.is_finite() && next.max <= options.tolerance) {
+            if descent || (next.squares.is_finite() && next.max <= target) {
                 return Some((trial, next));
             }
             t *= 0.5;
@@ -713,11 +715,7 @@ impl<L: ContactLaw> Problem<'_, L> {
             Jacobian::Exact => options.tolerance,
             Jacobian::Frozen => options.tolerance * CHORD_MARGIN,
         };
-        let options = &SolverOptions {
-            tolerance: target,
-            ..*options
-        };
-        while at.max > options.tolerance && iterations < options.max_newton_iterations {
+        while at.max > target && iterations < options.max_newton_iterations {
             iterations += 1;
             let step = match &chord {
                 Some(c) => c.step(&at.r),
@@ -735,7 +733,7 @@ impl<L: ContactLaw> Problem<'_, L> {
                 },
             };
             let before = at.max;
-            let accepted = match self.line_search(&idx, &z, &at, &step, scale, options) {
+            let accepted = match self.line_search(&idx, &z, &at, &step, scale, options, target) {
                 Some(next) => {
                     (z, at) = next;
                     true

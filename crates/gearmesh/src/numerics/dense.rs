@@ -49,16 +49,39 @@ fn swap_rows(a: &mut [f64], n: usize, i: usize, j: usize) {
     }
 }
 
+/// Rows at least this long are summed in four interleaved partial sums by [`dot_from`].
+pub const LANES_FROM: usize = 16;
+
+/// init + Σ a_k b_k: in order for fewer than [`LANES_FROM`] terms (as a plain loop), else in
+/// four partial sums (k mod 4) added at the end, which breaks the chain of dependent additions
+/// that bounds a long sum's speed.
+#[inline]
+pub fn dot_from(init: f64, a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    if n < LANES_FROM {
+        return a.iter().zip(b).fold(init, |s, (x, y)| s + x * y);
+    }
+    let mut lanes = [0.0; 4];
+    let (ac, bc) = (a[..n].chunks_exact(4), b[..n].chunks_exact(4));
+    let (ar, br) = (ac.remainder(), bc.remainder());
+    for (x, y) in ac.zip(bc) {
+        for k in 0..4 {
+            lanes[k] += x[k] * y[k];
+        }
+    }
+    let tail = ar.iter().zip(br).fold(0.0, |s, (x, y)| s + x * y);
+    init + ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail)
+}
+
 /// Back substitution U x = b in place (U the upper triangle of the row-major n×n `a`).
 #[inline]
 fn back_substitute(a: &[f64], b: &mut [f64], n: usize) {
     for col in (0..n).rev() {
         let row = &a[col * n..col * n + n];
-        let mut s = b[col];
-        for (u, x) in row[col + 1..].iter().zip(&b[col + 1..n]) {
-            s -= u * x;
-        }
-        b[col] = s / row[col];
+        let (done, rest) = b.split_at_mut(col + 1);
+        // s − Σ u x in order, as −((−s) + Σ u x) (negation is exact).
+        let s = -dot_from(-done[col], &row[col + 1..], &rest[..n - col - 1]);
+        done[col] = s / row[col];
     }
 }
 
@@ -114,12 +137,8 @@ impl Lu {
             b.swap(col, piv);
         }
         for r in 1..n {
-            let row = &self.a[r * n..r * n + r];
-            let mut s = b[r];
-            for (l, y) in row.iter().zip(&b[..r]) {
-                s -= l * y;
-            }
-            b[r] = s;
+            let (done, rest) = b.split_at_mut(r);
+            rest[0] = -dot_from(-rest[0], &self.a[r * n..r * n + r], done);
         }
         back_substitute(&self.a, b, n);
     }
@@ -178,11 +197,7 @@ impl BorderedBlocks {
             let part = &mut rest[..lu.n];
             if *lo > 0 {
                 for (xr, row) in part.iter_mut().zip(left.chunks_exact(*lo)) {
-                    let mut s = *xr;
-                    for (l, xd) in row.iter().zip(done.iter()) {
-                        s -= l * xd;
-                    }
-                    *xr = s;
+                    *xr = -dot_from(-*xr, row, done);
                 }
             }
             lu.solve(part);

@@ -373,7 +373,7 @@ const BINOMIAL_10_9: [f64; 7] = [
 /// x^(10/9) = 2^(10q) · 2^(10r/9) · c_j^(10/9) · (1 + u)^(10/9), the binomial series to degree 6
 /// by Estrin's scheme (the exponent 10/9 exactly, no correction). Zero, subnormal, infinite and
 /// NaN arguments, and results outside the normal range, go to `powf`.
-#[inline]
+#[inline(never)]
 pub fn pow_10_9(x: f64) -> f64 {
     let bits = x.to_bits();
     let biased = (bits >> 52) as i64; // sign bit 0 for x ≥ 0
