@@ -226,6 +226,20 @@ fn a_cracked_pinion_shows_its_sidebands_and_kurtosis_beside_the_healthy_twin() {
         .find(|r| r[0] == "6000" && r[col(&sh, "order")] == "40")
         .unwrap();
     assert_eq!(mesh[col(&sh, "frequency_hz")], "4000");
+    // The quasi-static residual signal: its RMS is summary.json's, the twin's is zero.
+    let (lh, l) = table(&o.join("lste_signals.csv"));
+    assert_eq!(l.len(), 40 * 90);
+    let rms = |c: usize| {
+        let v: Vec<f64> = l.iter().map(|r| r[c].parse::<f64>().unwrap()).collect();
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len() as f64).sqrt()
+    };
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(o.join("summary.json")).unwrap()).unwrap();
+    let want = summary["signatures"]["lste"]["residual_rms_um"].as_f64().unwrap();
+    let got = rms(col(&lh, "lste_residual_um"));
+    assert!(want > 0.01 && (got / want - 1.0).abs() < 1e-9, "{got} vs {want}");
+    assert!(rms(col(&lh, "lste_residual_healthy_um")) < 1e-9);
     // Histories of both listed speeds (one revolution of 40 cycles × 90 steps each).
     let (hh, hist) = table(&o.join("dynamics_histories.csv"));
     assert_eq!(hh[0], "speed_rpm");

@@ -207,6 +207,8 @@ pub const OTHER_COLUMN_DOCS: &[(&str, &str, &str)] = &[
     ("dynamics_sidebands.csv", "speed_rpm, shaft, mesh_harmonic, sideband", "one row per speed, modulating shaft (pinion or gear), mesh harmonic m = 1 … 3 and sideband k = −10 … 10 (not 0)"),
     ("dynamics_sidebands.csv", "order, frequency_hz", "m z_p + k (pinion) or m z_p + k z_p/z_g (gear) orders of the pinion speed, and the frequency (Hz)"),
     ("dynamics_sidebands.csv", "dte_amplitude_um, relative_to_mesh_db, dte_amplitude_healthy_um", "DTE amplitude (µm), 20 log10 of it over the amplitude at m f_m (dB; blank at zero), the healthy twin's amplitude (µm, with faults)"),
+    ("lste_signals.csv", "angle_deg, lste_residual_um, lste_difference_um", "a run over a pinion revolution or the hunting period: per position the quasi-static LSTE's residual and difference signals (µm; docs/model.md §27)"),
+    ("lste_signals.csv", "lste_residual_healthy_um, lste_difference_healthy_um", "with faults: the healthy twin's (µm)"),
     ("sidebands.csv", "lste_amplitude_um, lste_amplitude_healthy_um", "a run over a pinion revolution or the hunting period: the same sidebands of the quasi-static LSTE (columns shaft … relative_to_mesh_db as dynamics_sidebands.csv, without speed)"),
     ("unit_summary.csv", "stage, folder, name, input", "a gear unit's stage (1-based, input first), its sub-folder `stage{k}`, name and pair file (blank inline; docs/input.md §7)"),
     ("unit_summary.csv", "pinion_teeth, gear_teeth, ratio", "z1, z2 and u = z2/z1"),
@@ -275,7 +277,7 @@ mod tests {
         {
             assert!(text.contains(&format!("`{c}`")), "{c}");
         }
-        use crate::signatures_out::{SidebandTable, SpectraTable};
+        use crate::signatures_out::{SidebandTable, SignalsTable, SpectraTable};
         use crate::table::Columns;
         let tables = [
             SpectraTable {
@@ -293,6 +295,7 @@ mod tests {
                 healthy: true,
             }
             .columns(),
+            SignalsTable { healthy: true }.columns(),
         ];
         for c in tables.iter().flatten() {
             assert!(text.contains(&format!("`{}`", c.name)), "{}", c.name);

@@ -5,7 +5,9 @@
 //! the healthy twin's amplitudes and indicators stand beside the faulty run's.
 
 use gearmesh::dynamics::SpeedResult;
-use gearmesh::signatures::{Indicators, OrderSpectrum, Record, Sideband, Signature};
+use gearmesh::signatures::{
+    self, Filtered, Indicators, OrderSpectrum, Record, Sideband, Signature,
+};
 
 use anyhow::Context;
 
@@ -213,6 +215,7 @@ pub fn write_quasi_static(
     };
     write_all(staging.create(&file)?, format, table, [&set])
         .with_context(|| format!("writing {file}"))?;
+    write_signals(staging, format, record, lste, healthy)?;
     let doc = serde_json::json!({
         "signal": "lste",
         "record_pinion_revolutions": record.revolutions,
@@ -224,4 +227,79 @@ pub fn write_quasi_static(
         o.insert("signatures".into(), doc);
     })
     .context("writing summary.json")
+}
+
+/// `lste_signals`: the quasi-static LSTE's residual and difference signals over the span, one
+/// row per position (θ_i = i · span / N), the healthy twin's beside them with faults.
+#[derive(Debug, Clone, Copy)]
+pub struct SignalsTable {
+    /// A healthy twin stands beside the run.
+    pub healthy: bool,
+}
+
+/// One position of [`SignalsTable`]: the angle (degrees) and the signals (m).
+#[derive(Debug, Clone, Copy)]
+pub struct SignalsRow {
+    /// Pinion angle (degrees).
+    pub angle_deg: f64,
+    /// Residual and difference of the run (m).
+    pub run: (f64, f64),
+    /// The healthy twin's (m).
+    pub healthy: Option<(f64, f64)>,
+}
+
+impl Columns for SignalsTable {
+    fn columns(&self) -> Vec<Column> {
+        let mut c: Vec<Column> = ["angle_deg", "lste_residual_um", "lste_difference_um"]
+            .map(Column::float)
+            .into();
+        if self.healthy {
+            c.extend(["lste_residual_healthy_um", "lste_difference_healthy_um"].map(Column::float));
+        }
+        c
+    }
+}
+
+impl Rows<SignalsRow> for SignalsTable {
+    fn rows(&self, r: &SignalsRow, chunk: &mut Chunk) {
+        let mut row = chunk.row();
+        row.float(r.angle_deg)
+            .float(r.run.0 * 1e6)
+            .float(r.run.1 * 1e6);
+        if self.healthy {
+            row.opt(r.healthy.map(|h| h.0 * 1e6))
+                .opt(r.healthy.map(|h| h.1 * 1e6));
+        }
+    }
+}
+
+fn write_signals(
+    staging: &Folder,
+    format: TableFormat,
+    record: &Record,
+    lste: &[f64],
+    healthy: Option<&[f64]>,
+) -> anyhow::Result<()> {
+    let pair = |x: &[f64]| {
+        let r = signatures::filtered(x, record, Filtered::Residual);
+        let d = signatures::filtered(x, record, Filtered::Difference);
+        (r, d)
+    };
+    let (r, d) = pair(lste);
+    let twin = healthy.map(pair);
+    let step = 360.0 * record.revolutions / lste.len().max(1) as f64;
+    let rows: Vec<SignalsRow> = (0..lste.len())
+        .map(|i| SignalsRow {
+            angle_deg: i as f64 * step,
+            run: (r[i], d[i]),
+            healthy: twin.as_ref().map(|(hr, hd)| (hr[i], hd[i])),
+        })
+        .collect();
+    let file = format!("lste_signals.{}", format.extension());
+    let table = SignalsTable {
+        healthy: twin.is_some(),
+    };
+    write_all(staging.create(&file)?, format, table, &rows)
+        .with_context(|| format!("writing {file}"))?;
+    Ok(())
 }
