@@ -236,9 +236,14 @@ fn a_cracked_pinion_shows_its_sidebands_and_kurtosis_beside_the_healthy_twin() {
     };
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(o.join("summary.json")).unwrap()).unwrap();
-    let want = summary["signatures"]["lste"]["residual_rms_um"].as_f64().unwrap();
+    let want = summary["signatures"]["lste"]["residual_rms_um"]
+        .as_f64()
+        .unwrap();
     let got = rms(col(&lh, "lste_residual_um"));
-    assert!(want > 0.01 && (got / want - 1.0).abs() < 1e-9, "{got} vs {want}");
+    assert!(
+        want > 0.01 && (got / want - 1.0).abs() < 1e-9,
+        "{got} vs {want}"
+    );
     assert!(rms(col(&lh, "lste_residual_healthy_um")) < 1e-9);
     // Histories of both listed speeds (one revolution of 40 cycles × 90 steps each).
     let (hh, hist) = table(&o.join("dynamics_histories.csv"));

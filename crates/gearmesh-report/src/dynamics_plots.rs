@@ -428,15 +428,20 @@ where
         .filter(|(f, _)| **f <= f_max)
         .map(|(&f, &a)| (f / 1e3, a * 1e6))
         .collect();
-    let hi = pts.iter().map(|p| p.1).fold(0.0, f64::max);
-    let y = (0.0, hi * 1.4 + 1e-12);
+    // Decibels re the largest line (the harmonics and sidebands span decades).
+    let hi = pts.iter().map(|p| p.1).fold(0.0, f64::max).max(1e-300);
+    let floor = crate::plots::span::SPAN_FLOOR_DB;
+    let db = |a: f64| (20.0 * (a / hi).log10()).max(floor);
+    let y = (floor, 25.0);
     let x = (0.0, f_max / 1e3);
-    let mut chart = axes(area, x, y, "frequency (kHz)", "DTE amplitude (µm)", 3)?;
+    let y_desc = format!("DTE (dB re {} µm)", crate::plots::trim_sig(hi));
+    let mut chart = axes(area, x, y, "frequency (kHz)", &y_desc, 0)?;
     let s = line_style(MODEL, 2);
     chart
         .draw_series(
             pts.iter()
-                .map(|&(f, a)| PathElement::new([(f, 0.0), (f, a)], s)),
+                .filter(|p| p.1 > 0.0)
+                .map(|&(f, a)| PathElement::new([(f, floor), (f, db(a))], s)),
         )
         .map_err(err)?
         .label(format!("DTE (mesh frequency f_m = {:.0} Hz)", fm))
@@ -458,7 +463,7 @@ where
         chart
             .draw_series(std::iter::once(Text::new(
                 format!("{k}f_m"),
-                (k as f64 * fm / 1e3, y.1 * 0.75),
+                (k as f64 * fm / 1e3, 6.0),
                 (FAMILY, pf(20.0)).into_font().color(&SUB),
             )))
             .map_err(err)?;

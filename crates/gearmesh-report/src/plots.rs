@@ -18,7 +18,7 @@ mod faults;
 mod pattern;
 pub mod planetary;
 mod settings;
-mod span;
+pub(crate) mod span;
 pub use comparison::{render_comparison, Curve, Markers};
 pub use faults::{render_faults, FAULTS_FIGURE};
 pub use pattern::{render_pattern, PATTERN_FIGURE};
