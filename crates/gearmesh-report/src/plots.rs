@@ -945,11 +945,10 @@ fn zone_note(set: &FigureSet) -> &'static str {
     }
 }
 
-/// The multi-pair zones are shaded for every variant or for none: when all variants share
-/// them (within 10⁻⁶ of the x span) they are shaded once; when they differ, not at all (one
-/// variant's zones under the others' curves would mislead).
-/// The zone shading of figures (a) and (b): the first variant's loaded-pair zones over its
-/// trace, drawn when every variant has the same zones ([`shared_zones`]).
+/// The zone shading of figures (a) and (b): when all variants share their multi-pair zones
+/// (within 10⁻⁶ of the x span, [`shared_zones`]) they are shaded once over the plot; when they
+/// differ, each variant's as a strip along the bottom ([`variant_zone_strips`]: one variant's
+/// zones under the others' curves would mislead).
 fn shade_trace_zones<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
     set: &FigureSet,
