@@ -9,7 +9,10 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use gearmesh::Analysis;
-use gearmesh_rexs::toml_out::{notes_text, stage_file_name, stage_toml, unit_toml, UNIT_FILE};
+use gearmesh_rexs::toml_out::{
+    notes_text, planetary_file_name, planetary_toml, stage_file_name, stage_toml, unit_toml,
+    UNIT_FILE,
+};
 
 use crate::Failure;
 use gearmesh_report::output_dir::Staging;
@@ -63,6 +66,28 @@ fn unit_file(
     Ok((UNIT_FILE.to_string(), text))
 }
 
+/// The planetary set files of `unit`, each validated by the engine's set parser (its problems
+/// named by the file, into `problems`).
+fn planetary_files(
+    unit: &gearmesh_rexs::Unit,
+    source: &str,
+    problems: &mut Vec<gearmesh::InputProblem>,
+) -> Vec<(String, String)> {
+    let mut sets = Vec::new();
+    for k in 1..=unit.planetary.len() {
+        let text = planetary_toml(unit, k, source);
+        let name = planetary_file_name(unit, k);
+        match gearmesh::planetary::PlanetarySet::parse(&text) {
+            Ok(_) => sets.push((name, text)),
+            Err(e) => problems.extend(e.problems.into_iter().map(|mut p| {
+                p.key = format!("{name}: {}", p.key);
+                p
+            })),
+        }
+    }
+    sets
+}
+
 /// Runs `gearmesh import`.
 pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let shown = args.file.display().to_string();
@@ -85,10 +110,11 @@ pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
             })),
         }
     }
+    let sets = planetary_files(&unit, &source, &mut problems);
     if !problems.is_empty() {
         return Err(Failure::Input(gearmesh::InputError { problems }));
     }
-    let unit_input = match args.unit {
+    let unit_input = match args.unit && !unit.stages.is_empty() {
         true => Some(unit_file(&unit, &source, &files)?),
         false => None,
     };
@@ -96,6 +122,7 @@ pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let written = files
         .iter()
         .map(|(n, t, _)| (n, t))
+        .chain(sets.iter().map(|(n, t)| (n, t)))
         .chain(unit_input.iter().map(|(n, t)| (n, t)));
     for (name, text) in written {
         let mut w = staging.create(name)?;
@@ -103,7 +130,12 @@ pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
             .and_then(|()| w.flush())
             .with_context(|| format!("writing {name}"))?;
     }
-    let notes = notes_text(&unit, &source);
+    let mut notes = notes_text(&unit, &source);
+    if args.unit && !unit.planetary.is_empty() {
+        notes.push_str(&format!("\nunit.toml: a gearmesh [unit] chains cylindrical stages only (docs/input.md §7); the planetary set file(s) {} are written alone: run them with `gearmesh run FILE`{}\n",
+            sets.iter().map(|s| s.0.as_str()).collect::<Vec<_>>().join(", "),
+            if unit.stages.is_empty() { ", and no unit.toml is written (no cylindrical stage)" } else { "" }));
+    }
     let mut w = staging.create(NOTES_FILE)?;
     w.write_all(notes.as_bytes())
         .and_then(|()| w.flush())
@@ -114,6 +146,21 @@ pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
     }
     if !args.quiet {
         crate::term::print(out, &summary(&unit, &files, &args.out))?;
+        for ((name, _), p) in sets.iter().zip(&unit.planetary) {
+            crate::term::print(
+                out,
+                &format!(
+                    "  {name}: planetary set, z = {}/{}/{}, {} planets, m_n = {} mm, fixed {}, T_sun = {} N·m\n",
+                    p.sun.teeth,
+                    p.planet.teeth,
+                    p.ring.teeth,
+                    p.planet_ids.len(),
+                    p.normal_module_mm,
+                    p.fixed,
+                    (p.torque_nm * 1e6).round() / 1e6
+                ),
+            )?;
+        }
         if unit_input.is_some() {
             crate::term::print(
                 out,

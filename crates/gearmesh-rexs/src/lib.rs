@@ -16,7 +16,7 @@ pub mod xml;
 
 use std::path::Path;
 
-pub use stage::{GearData, Note, Stage, Unit};
+pub use stage::{GearData, Note, PlanetarySet, Stage, Unit};
 
 /// A file that cannot be imported: it is not REXS, is truncated or malformed, or an attribute
 /// gearmesh needs has a value that is not a number or has a unit it cannot convert.

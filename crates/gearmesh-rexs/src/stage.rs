@@ -12,9 +12,11 @@ use crate::RexsError;
 
 mod gear;
 mod loads;
+pub mod planetary;
 
 pub use gear::{backlash_mm, zero_backlash_center_distance, EndRelief, GearData, Rack, TipRelief};
 pub use loads::{LoadCaseLoad, MAX_STUDY_VALUES};
+pub use planetary::PlanetarySet;
 
 /// Why a note was made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -125,6 +127,8 @@ pub struct Unit {
     pub name: String,
     /// The cylindrical stages, in the order of the file's stage relations.
     pub stages: Vec<Stage>,
+    /// The planetary stages (`planetary_stage` components, in id order), each one gearmesh set.
+    pub planetary: Vec<PlanetarySet>,
     /// Notes about the file as a whole: skipped components and stages.
     pub notes: Vec<Note>,
 }
@@ -133,6 +137,8 @@ pub struct Unit {
 const READ_TYPES: &[&str] = &[
     "gear_unit",
     "cylindrical_stage",
+    "planetary_stage",
+    "ring_gear",
     "cylindrical_gear",
     "cylindrical_stage_gear_data",
     "stage_gear_data",
@@ -153,11 +159,14 @@ impl Unit {
         let mut notes = Vec::new();
         check_version(&doc.version, &mut notes)?;
         let mut stages = Vec::new();
-        let mut used: Vec<u64> = Vec::new();
+        let (planetary, mut used, in_sets) = read_sets(doc, &mut notes)?;
         for rel in doc.relations.iter().filter(|r| r.kind == "stage") {
             let Some(stage) = rel.role("stage").and_then(|id| doc.component(id)) else {
                 continue;
             };
+            if in_sets.contains(&stage.id) {
+                continue;
+            }
             if stage.kind != "cylindrical_stage" {
                 notes.push(Note::new(
                     NoteKind::Skipped,
@@ -177,7 +186,7 @@ impl Unit {
         }
         loads::apply(doc, &mut stages)?;
         list_skipped(doc, &used, &mut notes);
-        if stages.is_empty() {
+        if stages.is_empty() && planetary.is_empty() {
             let why: Vec<String> = notes
                 .iter()
                 .filter(|n| n.kind != NoteKind::Info)
@@ -196,9 +205,37 @@ impl Unit {
             application: doc.application.clone(),
             name,
             stages,
+            planetary,
             notes,
         })
     }
+}
+
+/// The sets, the ids they use, the ids of the cylindrical stages inside planetary stages.
+type Sets = (Vec<PlanetarySet>, Vec<u64>, Vec<u64>);
+
+/// The planetary stages of `doc` as sets, the gear and stage ids they use, and the ids of
+/// every `cylindrical_stage` that is part of a planetary stage (not imported as a pair).
+fn read_sets(doc: &Document, notes: &mut Vec<Note>) -> Result<Sets, RexsError> {
+    let (mut sets, mut used, mut parts) = (Vec::new(), Vec::new(), Vec::new());
+    for p in doc
+        .components
+        .values()
+        .filter(|c| c.kind == "planetary_stage")
+    {
+        let inner: Vec<u64> = planetary::parts(doc, p).iter().map(|c| c.id).collect();
+        match planetary::read(doc, p)? {
+            Ok(s) => {
+                used.extend([s.id, s.sun.id, s.ring.id]);
+                used.extend(s.planet_ids.iter().copied());
+                used.extend(inner.iter().copied());
+                sets.push(s);
+            }
+            Err(note) => notes.push(note),
+        }
+        parts.extend(inner);
+    }
+    Ok((sets, used, parts))
 }
 
 fn check_version(version: &str, notes: &mut Vec<Note>) -> Result<(), RexsError> {

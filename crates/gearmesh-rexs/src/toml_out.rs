@@ -354,6 +354,18 @@ pub fn notes_text(unit: &Unit, source: &str) -> String {
             t.push_str(&format!("  {n}\n"));
         }
     }
+    for (k, s) in unit.planetary.iter().enumerate() {
+        t.push_str(&format!(
+            "\nstage {} ({}): planetary_stage {} \"{}\", a [planetary] set (docs/input.md §8)\n",
+            unit.stages.len() + k + 1,
+            planetary_file_name(unit, k + 1),
+            s.id,
+            s.name
+        ));
+        for n in &s.notes {
+            t.push_str(&format!("  {n}\n"));
+        }
+    }
     t
 }
 
@@ -459,4 +471,148 @@ fn toml_string(s: &str) -> String {
     }
     out.push('"');
     out
+}
+
+/// The file name of planetary set `k` (1-based) of `unit`: numbered after the cylindrical
+/// stages, `stage{N}_rexs{ID}.toml` with the `planetary_stage`'s id.
+pub fn planetary_file_name(unit: &Unit, k: usize) -> String {
+    format!(
+        "stage{}_rexs{}.toml",
+        unit.stages.len() + k,
+        unit.planetary[k - 1].id
+    )
+}
+
+/// The gearmesh set input (`[planetary]`, docs/input.md §8) of planetary set `k` (1-based) of
+/// `unit`, as TOML text with comments naming where each value came from.
+pub fn planetary_toml(unit: &Unit, k: usize, source: &str) -> String {
+    let s = &unit.planetary[k - 1];
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "# gearmesh planetary set imported from {source} (REXS {}{})",
+        unit.version,
+        if unit.application.is_empty() {
+            String::new()
+        } else {
+            format!(", written by {}", unit.application)
+        }
+    );
+    let _ = writeln!(t, "# planetary_stage {} \"{}\": sun {} (z = {}), {} planets ({}, z = {}), ring_gear {} (z = {})",
+        s.id, s.name, s.sun.id, s.sun.teeth, s.planet_ids.len(),
+        s.planet_ids.iter().map(u64::to_string).collect::<Vec<_>>().join(", "), s.planet.teeth, s.ring.id, s.ring.teeth);
+    let _ = writeln!(
+        t,
+        "# The mapping of every key: docs/rexs.md. Check it with `gearmesh check FILE`."
+    );
+    if !s.notes.is_empty() {
+        let _ = writeln!(
+            t,
+            "#\n# Import notes (defaults used, placeholders refused):"
+        );
+        for n in &s.notes {
+            let _ = writeln!(t, "#   {n}");
+        }
+    }
+    planetary_header(&mut t, s);
+    gear(&mut t, "planetary.sun", &s.sun);
+    gear(&mut t, "planetary.planet", &s.planet);
+    ring(&mut t, s);
+    planetary_pair(&mut t, s);
+    let _ = writeln!(t, "[load]");
+    let _ = writeln!(
+        t,
+        "# {}",
+        if s.torque_given {
+            "the torque on the sun from the file's external load (see the notes above)"
+        } else {
+            "no torque in the file: the default of docs/rexs.md (see the notes above)"
+        }
+    );
+    let _ = writeln!(t, "torque_nm = {}", num((s.torque_nm * 1e9).round() / 1e9));
+    t
+}
+
+fn planetary_header(t: &mut String, s: &crate::PlanetarySet) {
+    let _ = writeln!(t, "\n[planetary]");
+    let _ = writeln!(t, "# the planets: planet_shaft / the ring_gear's stages");
+    let _ = writeln!(t, "planets = {}", s.planet_ids.len());
+    match &s.planet_angles_deg {
+        Some(a) => {
+            let _ = writeln!(
+                t,
+                "# from the planets' support_vector about the sun's u_axis_vector, planet 1 first"
+            );
+            let v: Vec<String> = a.iter().map(|x| num(*x)).collect();
+            let _ = writeln!(t, "planet_angles_deg = [{}]", v.join(", "));
+        }
+        None => {
+            let _ = writeln!(
+                t,
+                "# no positions in the file: equally spaced (the default)"
+            );
+        }
+    }
+    let _ = writeln!(
+        t,
+        "# {}",
+        if s.fixed_given {
+            "the member whose shaft is coupled to the gear_casing"
+        } else {
+            "no member coupled to the casing in the file: the default"
+        }
+    );
+    let _ = writeln!(t, "fixed = \"{}\"", s.fixed);
+    if let Some(n) = s.speed_rpm {
+        let _ = writeln!(t, "# rotational_speed of the input member's shaft");
+        let _ = writeln!(t, "input_speed_rpm = {}", num((n * 1e6).round() / 1e6));
+    }
+    let _ = writeln!(t);
+}
+
+fn ring(t: &mut String, s: &crate::PlanetarySet) {
+    let mut text = String::new();
+    gear(&mut text, "planetary.ring", &s.ring);
+    let bore = format!("bore_radius_mm = {}\n", num(s.ring.bore_radius_mm));
+    let rim = format!(
+        "# outer_diameter / 2 or R_f + 3 m_n (see the notes above)\nrim_outer_radius_mm = {}\n",
+        num(s.ring_rim_outer_radius_mm)
+    );
+    let label = format!("# cylindrical_gear {} ", s.ring.id);
+    let text = text
+        .replacen(&label, &format!("# ring_gear {} ", s.ring.id), 1)
+        .replace("# inner_diameter / 2, or the default R_f/3 (see the notes above)\n", "")
+        .replace(&bore, &rim)
+        .replace(
+            "# addendum_modification_coefficient (left flank)\n",
+            "# internal gear: the ring's tip and root use R_a = R − (h_a* + x) m, R_f = R + (h_a* + c* − x) m\n# addendum_modification_coefficient (left flank)\n",
+        )
+        .replace("h_a* = (d_a − d)/(2 m_n) − x", "h_a* = (d − d_a)/(2 m_n) − x")
+        .replace("c* = (d − d_f)/(2 m_n) + x − h_a*", "c* = (d_f − d)/(2 m_n) + x − h_a*");
+    t.push_str(&text);
+}
+
+fn planetary_pair(t: &mut String, s: &crate::PlanetarySet) {
+    let _ = writeln!(t, "[pair]");
+    let _ = writeln!(
+        t,
+        "# normal module m_n: cylindrical_gear {} normal_module (the same on every gear)",
+        s.sun.id
+    );
+    let _ = writeln!(t, "module_mm = {}", num(s.normal_module_mm));
+    let _ = writeln!(
+        t,
+        "# normal pressure angle α_n: the sun's left flank, normal_pressure_angle"
+    );
+    let _ = writeln!(t, "pressure_angle_deg = {}", num(s.pressure_angle_deg));
+    let _ = writeln!(
+        t,
+        "# face width of both meshes: the smallest common_face_width (or face_width)"
+    );
+    let _ = writeln!(t, "face_width_mm = {}", num(s.face_width_mm));
+    if s.helix_angle_deg != 0.0 {
+        let _ = writeln!(t, "# helix_angle_reference_diameter of the sun");
+        let _ = writeln!(t, "helix_angle_deg = {}", num(s.helix_angle_deg));
+    }
+    let _ = writeln!(t);
 }

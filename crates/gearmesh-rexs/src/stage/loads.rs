@@ -29,6 +29,12 @@ pub struct LoadCaseLoad {
     pub duration_percent: Option<f64>,
 }
 
+/// Which shaft carries each gear or load (`assembly` relations shaft → part), for the
+/// planetary sets of [`super::planetary`].
+pub(crate) fn part_shafts(doc: &Document) -> BTreeMap<u64, u64> {
+    shafts(doc)
+}
+
 /// Which shaft carries each gear (`assembly` relations shaft → gear).
 fn shafts(doc: &Document) -> BTreeMap<u64, u64> {
     doc.relations
