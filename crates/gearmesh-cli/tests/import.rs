@@ -151,3 +151,59 @@ fn the_example_unit_imports() {
     assert!(dir.path().join("unit/stage1_rexs10.toml").exists());
     assert!(dir.path().join("unit/stage2_rexs20.toml").exists());
 }
+
+/// The FVA planetary stage (REXS 1.1; sun 17, three planets of 22, ring 61, m_n = 4 mm, the
+/// ring shaft coupled to the casing, 1591.549 N·m on the sun shaft): one `[planetary]` set file,
+/// listed in the notes, that `gearmesh check` accepts and `gearmesh run` runs; `--unit` writes
+/// the set alone and says so.
+#[test]
+fn a_planetary_stage_imports_as_a_set_that_checks_and_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = rexs("FVA_Planetary_stage_-_Minus_gearing_1.1.rexs");
+    let out = gearmesh(
+        &["import", file.to_str().unwrap(), "-o", "set", "--unit"],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("stage1_rexs9.toml: planetary set, z = 17/22/61, 3 planets, m_n = 4 mm, fixed ring, T_sun = 1591.549431 N·m"),
+        "{stdout}"
+    );
+    let set = dir.path().join("set");
+    assert_eq!(
+        entries(&set),
+        [
+            ".gearmesh-manifest.json",
+            "import_notes.txt",
+            "stage1_rexs9.toml"
+        ]
+    );
+    let notes = std::fs::read_to_string(set.join("import_notes.txt")).unwrap();
+    assert!(
+        notes.contains("stage 1 (stage1_rexs9.toml): planetary_stage 9")
+            && notes.contains("no unit.toml is written"),
+        "{notes}"
+    );
+    let input = set.join("stage1_rexs9.toml");
+    let check = gearmesh(&["check", input.to_str().unwrap()], dir.path());
+    assert_eq!(check.status.code(), Some(0), "{}", text(&check.stderr));
+    assert!(
+        text(&check.stdout).contains("sun 17, planet 22 (×3), ring 61"),
+        "{}",
+        text(&check.stdout)
+    );
+    let run = gearmesh(
+        &[
+            "run",
+            input.to_str().unwrap(),
+            "-o",
+            "res",
+            "--no-plots",
+            "-q",
+        ],
+        dir.path(),
+    );
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    assert!(dir.path().join("res/planetary_meshes.csv").exists());
+}

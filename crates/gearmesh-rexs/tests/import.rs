@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use gearmesh::Analysis;
 use gearmesh_rexs::stage::NoteKind;
-use gearmesh_rexs::toml_out::stage_toml;
+use gearmesh_rexs::toml_out::{planetary_toml, stage_toml};
 use gearmesh_rexs::{parse_str, read_file, Format, RexsError, Unit};
 
 fn data(name: &str) -> PathBuf {
@@ -285,20 +285,106 @@ fn worm_only_file_is_an_error_that_lists_what_was_skipped() {
     );
 }
 
-/// The FVA planetary stage (REXS 1.1): sun–planet stages belong to a planetary stage, the
-/// planet–ring stages have a ring gear: all listed and skipped, nothing to import.
+/// The set file of planetary stage `k`, validated by the engine's set parser.
+fn set_file(u: &Unit, k: usize) -> (String, gearmesh::planetary::PlanetarySet) {
+    let text = planetary_toml(u, k, "test");
+    let set = gearmesh::planetary::PlanetarySet::parse(&text)
+        .unwrap_or_else(|e| panic!("set {k}: {e}\n{text}"));
+    (text, set)
+}
+
+/// The FVA planetary stage (REXS 1.1), values read by hand from the file:
+/// `Sonnenrad [53]` number_of_teeth 17, `Planetenrad [54]` 247/248/249 number_of_teeth 22,
+/// `Hohlrad [58]` (ring_gear) number_of_teeth 61, normal_module 4.0 mm on all, face_width 50.0
+/// and common_face_width 50.0 mm, helix_angle_reference_diameter 0.0, flanks
+/// normal_pressure_angle 20.0°; the planets' support_vector (v, w) = (0, 78), (67.55, −39),
+/// (−67.55, −39) about the sun's axis u = (1, 0, 0): 0°, 240°, 120° from planet 247; the ring
+/// shaft 62 is coupled to the gear_casing (switchable_coupling 65, 66): the ring is fixed;
+/// `Belastung [38]` torque_around_u_axis 1591.5494309189535 N m on the sun shaft 34, whose
+/// rotational_speed is 1500 1/min. The sun–planet and planet–ring cylindrical stages (211–213,
+/// 220–222) are the set's meshes, not pairs of their own.
 #[test]
-fn public_planetary_unit_is_listed_and_skipped() {
-    let e = read_file(&data("FVA_Planetary_stage_-_Minus_gearing_1.1.rexs")).unwrap_err();
-    assert!(matches!(e, RexsError::NothingToImport(_)), "{e}");
-    let e = e.to_string();
-    for id in [211, 212, 213] {
-        assert!(e.contains(&format!("cylindrical_stage {id} ")), "{e}");
-    }
-    assert!(
-        e.contains("part of a planetary stage") && e.contains("ring_gear 58"),
-        "{e}"
+fn public_planetary_stage_imports_as_one_set() {
+    let u = unit("FVA_Planetary_stage_-_Minus_gearing_1.1.rexs");
+    assert!(u.stages.is_empty());
+    assert_eq!(u.planetary.len(), 1);
+    let s = &u.planetary[0];
+    assert_eq!((s.id, s.sun.id, s.ring.id), (9, 53, 58));
+    assert_eq!(s.planet_ids, [247, 248, 249]);
+    assert_eq!((s.sun.teeth, s.planet.teeth, s.ring.teeth), (17, 22, 61));
+    assert_eq!(s.normal_module_mm, 4.0);
+    assert_eq!(s.pressure_angle_deg, 20.0);
+    assert_eq!(s.helix_angle_deg, 0.0);
+    assert_eq!(s.face_width_mm, 50.0);
+    assert_eq!(
+        s.planet_angles_deg.as_deref(),
+        Some(&[0.0, 120.0, 240.0][..])
     );
+    assert_eq!((s.fixed, s.fixed_given), ("ring", true));
+    assert!(s.torque_given);
+    assert!((s.torque_nm - 1591.5494309189535).abs() < 1e-9);
+    assert_eq!(s.speed_rpm, Some(1500.0));
+    // No ring tip diameter in the file: the named default, noted.
+    assert_eq!(s.ring.addendum_coeff, 0.8);
+    assert!(s.notes.iter().any(|n| n.kind == NoteKind::Default
+        && n.message.contains("ring_gear 58")
+        && n.message.contains("h_a* = 0.8")));
+    for id in [211, 212, 213, 220, 221, 222] {
+        assert!(
+            !u.notes
+                .iter()
+                .any(|n| n.message.contains(&format!("cylindrical_stage {id}"))),
+            "{:?}",
+            u.notes
+        );
+    }
+    let (text, set) = set_file(&u, 1);
+    assert_eq!(set.planets(), 3);
+    assert!((set.torque_nm() - 1591.549430919).abs() < 1e-9, "{text}");
+    assert!(text.contains("fixed = \"ring\"") && text.contains("input_speed_rpm = 1500.0"));
+}
+
+/// The hand-written set `planetary_24_36_96_1.5.rexs`: sun 24 (d = 48 mm, d_a = 52, d_f = 43,
+/// inner_diameter 20), three planets of 36 (d_a = 76, d_f = 67, inner_diameter 28) placed at
+/// 0°, 117°, 240° about the sun's axis (a = m (z_s + z_p)/2 = 60 mm; (z_s + z_r) 117/360 = 39
+/// and 120·240/360 = 80 are integers, so they assemble), a ring of 96 (d = 192 mm) with
+/// d_a = 188.8 mm: h_a* = (192 − 188.8)/(2·2) = 0.8; d_f = 196.2 mm: c* = (196.2 − 192)/4 −
+/// 0.8 = 0.25; outer_diameter 216 mm: R_o = 108 mm. The carrier shaft is coupled to the casing:
+/// fixed = "carrier". 400 N·m on the ring shaft: T_s = 400 · 24/96 = 100 N·m; the sun shaft
+/// turns at 1500 rpm.
+#[test]
+fn hand_written_planetary_stage_matches_the_hand_calculation() {
+    let u = unit("planetary_24_36_96_1.5.rexs");
+    let s = &u.planetary[0];
+    assert_eq!((s.sun.teeth, s.planet.teeth, s.ring.teeth), (24, 36, 96));
+    assert_eq!(s.planet_ids.len(), 3);
+    assert_eq!(
+        s.planet_angles_deg.as_deref(),
+        Some(&[0.0, 117.0, 240.0][..])
+    );
+    assert_eq!((s.fixed, s.fixed_given), ("carrier", true));
+    assert!((s.torque_nm - 100.0).abs() < 1e-12);
+    assert_eq!(s.speed_rpm, Some(1500.0));
+    assert_eq!(s.face_width_mm, 20.0);
+    assert!((s.ring.addendum_coeff - 0.8).abs() < 1e-12);
+    assert!((s.ring.tip_clearance_coeff - 0.25).abs() < 1e-12);
+    assert_eq!(s.ring_rim_outer_radius_mm, 108.0);
+    assert_eq!(
+        (s.sun.bore_radius_mm, s.planet.bore_radius_mm),
+        (10.0, 14.0)
+    );
+    assert!((s.sun.addendum_coeff - 1.0).abs() < 1e-12);
+    let (_, set) = set_file(&u, 1);
+    assert_eq!(set.planets(), 3);
+    assert_eq!(set.torque_nm(), 100.0);
+    // The angles the engine read back (rad).
+    let back: Vec<f64> = set.header().angles.iter().map(|a| a.to_degrees()).collect();
+    for (a, b) in back.iter().zip([0.0, 117.0, 240.0]) {
+        assert!((a - b).abs() < 1e-9, "{back:?}");
+    }
+    assert!(set.header().angles_given);
+    assert_eq!(set.header().fixed.name(), "carrier");
+    assert_eq!(set.header().input_speed_rpm, Some(1500.0));
 }
 
 #[test]
