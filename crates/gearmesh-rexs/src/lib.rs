@@ -1,6 +1,7 @@
 //! REXS import for gearmesh: the cylindrical stages of a gear unit described in a REXS file
 //! (Reusable Engineering EXchange Standard, versions 1.0–1.5; XML `.rexs` or JSON `.rexsj`) as
-//! gearmesh inputs, one commented TOML file per stage.
+//! gearmesh inputs, one commented TOML file per stage, and each planetary stage as one
+//! `[planetary]` set file ([`stage::planetary`], [`toml_out::planetary_toml`]).
 //!
 //! Data flows one way: text → [`document::Document`] (the file as written, by [`xml`] or
 //! [`json`]) → [`stage::Unit`] (typed stages in gearmesh's units, with the notes of what was
@@ -33,8 +34,8 @@ pub enum RexsError {
     /// Malformed or truncated XML/JSON, or a structure that is not REXS.
     #[error("not a readable REXS file: {0}")]
     Format(String),
-    /// A readable file without a cylindrical stage gearmesh can import (worm, bevel or
-    /// planetary units): every skipped stage and component listed.
+    /// A readable file without a cylindrical or planetary stage gearmesh can import (worm or
+    /// bevel units): every skipped stage and component listed.
     #[error("no cylindrical stage to import (gearmesh meshes external parallel-axis involute pairs):\n{0}")]
     NothingToImport(String),
     /// A version outside 1.0–1.x.

@@ -1,5 +1,5 @@
 //! The REXS mapping: the cylindrical stages of a [`Document`] as typed gear pairs in gearmesh's
-//! units, with a [`Note`] for every attribute that was defaulted, every placeholder that was
+//! units and its planetary stages as sets ([`planetary`]), with a [`Note`] for every attribute that was defaulted, every placeholder that was
 //! refused and every component that was skipped. The mapping table is `docs/rexs.md`; the
 //! geometry formulas are ISO 21771 (reference diameter d = z m_n / cos β, tip d_a = d +
 //! 2 (h_a* + x) m_n, root d_f = d − 2 (h_a* + c* − x) m_n).
@@ -319,20 +319,11 @@ fn read_stage(
     for c in [c1, c2] {
         if c.kind != "cylindrical_gear" {
             return skip(format!(
-                "{} is a {}: internal gears and planetary stages are not imported yet",
+                "{} is a {}: an internal gear outside a planetary stage is not imported (enter it by hand, docs/model.md §24)",
                 c.label(),
                 c.kind
             ));
         }
-    }
-    if doc.relations.iter().any(|r| {
-        r.kind == "assembly"
-            && r.role("part") == Some(stage.id)
-            && r.role("assembly")
-                .and_then(|a| doc.component(a))
-                .is_some_and(|a| a.kind == "planetary_stage")
-    }) {
-        return skip("part of a planetary stage: its load split over the planets is not modelled, not imported".into());
     }
     let mut notes = Vec::new();
     let a = match gear::read(doc, c1, &mut notes)? {
