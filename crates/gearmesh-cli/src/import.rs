@@ -88,6 +88,41 @@ fn planetary_files(
     sets
 }
 
+/// One line per planetary set file: teeth, planets, module, fixed member, sun torque.
+fn set_summary(unit: &gearmesh_rexs::Unit, sets: &[(String, String)]) -> String {
+    let mut t = String::new();
+    for ((name, _), p) in sets.iter().zip(&unit.planetary) {
+        t.push_str(&format!(
+            "  {name}: planetary set, z = {}/{}/{}, {} planets, m_n = {} mm, fixed {}, T_sun = {} N·m\n",
+            p.sun.teeth,
+            p.planet.teeth,
+            p.ring.teeth,
+            p.planet_ids.len(),
+            p.normal_module_mm,
+            p.fixed,
+            (p.torque_nm * 1e6).round() / 1e6
+        ));
+    }
+    t
+}
+
+/// The note of `--unit` on the planetary sets, which a `[unit]` cannot chain (empty without).
+fn unit_note(unit: &gearmesh_rexs::Unit, sets: &[(String, String)]) -> String {
+    if sets.is_empty() {
+        return String::new();
+    }
+    let names: Vec<&str> = sets.iter().map(|s| s.0.as_str()).collect();
+    format!(
+        "\nunit.toml: a gearmesh [unit] chains cylindrical stages only (docs/input.md §7); the planetary set file(s) {} are written alone: run them with `gearmesh run FILE`{}\n",
+        names.join(", "),
+        if unit.stages.is_empty() {
+            ", and no unit.toml is written (no cylindrical stage)"
+        } else {
+            ""
+        }
+    )
+}
+
 /// Runs `gearmesh import`.
 pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let shown = args.file.display().to_string();
@@ -131,10 +166,8 @@ pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
             .with_context(|| format!("writing {name}"))?;
     }
     let mut notes = notes_text(&unit, &source);
-    if args.unit && !unit.planetary.is_empty() {
-        notes.push_str(&format!("\nunit.toml: a gearmesh [unit] chains cylindrical stages only (docs/input.md §7); the planetary set file(s) {} are written alone: run them with `gearmesh run FILE`{}\n",
-            sets.iter().map(|s| s.0.as_str()).collect::<Vec<_>>().join(", "),
-            if unit.stages.is_empty() { ", and no unit.toml is written (no cylindrical stage)" } else { "" }));
+    if args.unit {
+        notes.push_str(&unit_note(&unit, &sets));
     }
     let mut w = staging.create(NOTES_FILE)?;
     w.write_all(notes.as_bytes())
@@ -146,21 +179,7 @@ pub fn run(args: &ImportArgs, out: &mut dyn Write) -> Result<(), Failure> {
     }
     if !args.quiet {
         crate::term::print(out, &summary(&unit, &files, &args.out))?;
-        for ((name, _), p) in sets.iter().zip(&unit.planetary) {
-            crate::term::print(
-                out,
-                &format!(
-                    "  {name}: planetary set, z = {}/{}/{}, {} planets, m_n = {} mm, fixed {}, T_sun = {} N·m\n",
-                    p.sun.teeth,
-                    p.planet.teeth,
-                    p.ring.teeth,
-                    p.planet_ids.len(),
-                    p.normal_module_mm,
-                    p.fixed,
-                    (p.torque_nm * 1e6).round() / 1e6
-                ),
-            )?;
-        }
+        crate::term::print(out, &set_summary(&unit, &sets))?;
         if unit_input.is_some() {
             crate::term::print(
                 out,

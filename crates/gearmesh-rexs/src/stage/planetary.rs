@@ -180,7 +180,7 @@ pub(crate) fn read(doc: &Document, p: &Component) -> Result<Result<PlanetarySet,
         Ok(g) => g,
         Err(n) => return Ok(Err(n)),
     };
-    if let Some(msg) = mismatch(doc, &m, &sun, &planet, &ring)? {
+    if let Some(msg) = mismatch(&m, &sun, &planet, &ring)? {
         return skip(msg);
     }
     let face_width_mm = face_width(&m, &[&sun, &planet, &ring], &mut notes)?;
@@ -373,7 +373,6 @@ fn read_ring(
 /// A message when the gears cannot form one gearmesh set: planets with other teeth or module
 /// than planet 1, or a module, pressure or helix angle that differs between the gears.
 fn mismatch(
-    doc: &Document,
     m: &Members,
     sun: &GearData,
     planet: &GearData,
@@ -389,7 +388,6 @@ fn mismatch(
             )));
         }
     }
-    let _ = doc;
     let off = |a: f64, b: f64| (a - b).abs() > 1e-9 * a.abs().max(1.0);
     for g in [planet, ring] {
         if off(g.normal_module_mm, sun.normal_module_mm)
