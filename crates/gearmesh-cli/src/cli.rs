@@ -36,8 +36,8 @@ pub enum Command {
     Check(CheckArgs),
     /// Print a complete commented input file (every key, its default and unit) that runs unchanged.
     Example,
-    /// Import the cylindrical stages of a REXS gear unit (.rexs XML or .rexsj JSON) as one
-    /// commented input file per stage (docs/rexs.md).
+    /// Import the cylindrical and planetary stages of a REXS gear unit (.rexs XML or .rexsj JSON)
+    /// as one commented input file per stage (docs/rexs.md).
     Import(crate::import::ImportArgs),
     /// Print the Markdown reference of the input keys and output columns.
     Reference,

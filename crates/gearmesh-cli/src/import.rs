@@ -1,5 +1,6 @@
 //! `gearmesh import UNIT.rexs -o DIR`: one commented gearmesh input per cylindrical stage of a
-//! REXS file (the mapping is `gearmesh-rexs`, docs/rexs.md), written into `DIR` by the rules of
+//! REXS file and one `[planetary]` set file per planetary stage (the mapping is `gearmesh-rexs`,
+//! docs/rexs.md), written into `DIR` by the rules of
 //! the output folder (docs/input.md §5, [`gearmesh_report::output_dir`]). Every generated input is
 //! validated by the engine before anything is written: a file that cannot be imported, or a
 //! stage gearmesh cannot model, exits 2 and writes nothing.
