@@ -5,9 +5,7 @@
 //! the healthy twin's amplitudes and indicators stand beside the faulty run's.
 
 use gearmesh::dynamics::SpeedResult;
-use gearmesh::signatures::{
-    self, Filtered, Indicators, OrderSpectrum, Record, Sideband, Signature,
-};
+use gearmesh::signatures::{self, Indicators, OrderSpectrum, Record, Sideband, Signature};
 
 use anyhow::Context;
 
@@ -280,13 +278,8 @@ fn write_signals(
     lste: &[f64],
     healthy: Option<&[f64]>,
 ) -> anyhow::Result<()> {
-    let pair = |x: &[f64]| {
-        let r = signatures::filtered(x, record, Filtered::Residual);
-        let d = signatures::filtered(x, record, Filtered::Difference);
-        (r, d)
-    };
-    let (r, d) = pair(lste);
-    let twin = healthy.map(pair);
+    let (r, d) = signatures::residual_and_difference(lste, record);
+    let twin = healthy.map(|h| signatures::residual_and_difference(h, record));
     let step = 360.0 * record.revolutions / lste.len().max(1) as f64;
     let rows: Vec<SignalsRow> = (0..lste.len())
         .map(|i| SignalsRow {

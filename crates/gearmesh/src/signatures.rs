@@ -210,6 +210,18 @@ pub fn filtered(samples: &[f64], record: &Record, kind: Filtered) -> Vec<f64> {
     }
 }
 
+/// The residual and the difference signal of `samples` from one forward transform.
+pub fn residual_and_difference(samples: &[f64], record: &Record) -> (Vec<f64>, Vec<f64>) {
+    let n = samples.len();
+    match forward(samples) {
+        Some(raw) => (
+            filter_raw(&raw, n, record, Filtered::Residual),
+            filter_raw(&raw, n, record, Filtered::Difference),
+        ),
+        None => (vec![0.0; n], vec![0.0; n]),
+    }
+}
+
 /// The `kind` signal from the raw transform of `n` samples.
 fn filter_raw(raw: &[Complex64], n: usize, record: &Record, kind: Filtered) -> Vec<f64> {
     let mut spec = raw.to_vec();

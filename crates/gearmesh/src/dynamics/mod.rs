@@ -34,7 +34,7 @@ pub use integrator::{ContactState, State};
 pub use model::{Bearings, DynamicModel, System};
 pub use spec::{DynamicsConfig, DynamicsSpec};
 
-use crate::signatures::{self, Filtered, Indicators, OrderSpectrum, Signature, MAX_SIDEBAND};
+use crate::signatures::{self, Indicators, OrderSpectrum, Signature, MAX_SIDEBAND};
 use integrator::Integrator;
 
 /// Most degrees of freedom of a model (torsional 1, with bearings 3).
@@ -660,7 +660,8 @@ impl Recorded {
         dte.spectrum = dte.spectrum.truncated(max_order);
         SpeedSpectra {
             record,
-            mesh_force: spectrum(&self.hist.force).unwrap_or(dte.spectrum.clone()),
+            mesh_force: OrderSpectrum::new(&self.hist.force, record.revolutions, offset)
+                .truncated(max_order),
             bearing_force_pinion: spectrum(&self.bearing_pinion),
             bearing_force_gear: spectrum(&self.bearing_gear),
             dte,
@@ -681,9 +682,8 @@ impl Recorded {
         let var = (self.x_sq / m - mean_shift * mean_shift).max(0.0);
         let history = keep_history.then(|| {
             let mut h = std::mem::take(&mut self.hist);
-            let record = &spectra.record;
-            h.dte_residual = signatures::filtered(&h.dte, record, Filtered::Residual);
-            h.dte_difference = signatures::filtered(&h.dte, record, Filtered::Difference);
+            (h.dte_residual, h.dte_difference) =
+                signatures::residual_and_difference(&h.dte, &spectra.record);
             h
         });
         SpeedResult {
