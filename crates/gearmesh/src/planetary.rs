@@ -29,6 +29,7 @@
 //! [`Analysis`] values, the set's geometry checked) → [`PlanetarySet::solve`] (the engine's
 //! driver per mesh, the load sharing, the phased net excitation, the modes) → [`SetResult`].
 
+pub mod dynamics;
 pub mod excitation;
 pub mod input;
 pub mod modes;
@@ -47,7 +48,7 @@ pub use phasing::MeshPhases;
 pub use solve::{MeshKind, MeshResult, SetResult};
 
 /// The top-level tables of a set file.
-pub const SET_TABLES: [&str; 5] = ["planetary", "pair", "load", "model", "sweep"];
+pub const SET_TABLES: [&str; 6] = ["planetary", "pair", "load", "model", "sweep", "dynamics"];
 /// The sun–planet and planet–ring centre distances must agree to this (m).
 pub const CENTRE_DISTANCE_TOLERANCE: f64 = 1e-7;
 
@@ -66,6 +67,7 @@ pub struct PlanetarySet {
     planet_ring: Analysis,
     specs: [InputSpec; 2],
     phases: MeshPhases,
+    dynamics: Option<dynamics::SetDynamicsConfig>,
 }
 
 impl PlanetarySet {
@@ -128,18 +130,29 @@ impl PlanetarySet {
         }
     }
 
-    /// Mesh frequency f_m = z_s |n_s − n_c|/60 (Hz) from the input speed (the sun's, or the
-    /// carrier's with the sun fixed): ring fixed n_s z_s z_r/((z_s + z_r) 60), carrier fixed
-    /// z_s n_s/60, sun fixed z_s n_c/60.
-    pub fn mesh_frequency_hz(&self) -> Option<f64> {
+    /// Mesh cycles per revolution of the input member (the sun, or the carrier with the sun
+    /// fixed), z_s |n_s − n_c|/n_in: ring fixed z_s z_r/(z_s + z_r), carrier fixed z_s, sun
+    /// fixed z_s.
+    pub fn mesh_cycles_per_input_revolution(&self) -> f64 {
         let (zs, _, zr) = self.teeth();
         let (zs, zr) = (f64::from(zs), f64::from(zr));
+        match self.header.fixed {
+            Fixed::Ring => zs * zr / (zs + zr),
+            Fixed::Carrier | Fixed::Sun => zs,
+        }
+    }
+
+    /// Mesh frequency f_m = z_s |n_s − n_c|/60 (Hz) at `planetary.input_speed_rpm`
+    /// ([`Self::mesh_cycles_per_input_revolution`] × n_in/60).
+    pub fn mesh_frequency_hz(&self) -> Option<f64> {
         self.header
             .input_speed_rpm
-            .map(|n| match self.header.fixed {
-                Fixed::Ring => n * zs * zr / (zs + zr) / 60.0,
-                Fixed::Carrier | Fixed::Sun => zs * n / 60.0,
-            })
+            .map(|n| self.mesh_cycles_per_input_revolution() * n / 60.0)
+    }
+
+    /// The validated `[dynamics]` of the set file, if it has one.
+    pub fn dynamics(&self) -> Option<&dynamics::SetDynamicsConfig> {
+        self.dynamics.as_ref()
     }
 
     /// Mesh names in output order: `sun-planet n` for n = 1 … N, then `planet n-ring`.
@@ -181,6 +194,10 @@ impl PlanetarySet {
                 analyse(pr, &PLANET_RING, &mut out),
             )
         });
+        let dynamics = table.get("dynamics").and_then(|d| {
+            let speed = header.as_ref().and_then(|h| h.input_speed_rpm);
+            dynamics::config(d, speed, positions_per_cycle(&table), &mut out)
+        });
         let (Some(header), Some(torque), Some((Some(sp), Some(pr)))) = (header, torque, analyses)
         else {
             return Err(InputError {
@@ -201,6 +218,7 @@ impl PlanetarySet {
             planet_ring: pr.1,
             specs: [sp.0, pr.0],
             phases,
+            dynamics,
         })
     }
 
@@ -211,6 +229,17 @@ impl PlanetarySet {
         s.header.pin_radial = radial_m;
         s
     }
+}
+
+/// `sweep.positions_per_cycle` as given, else the engine's default (its own problems are the
+/// pairs').
+fn positions_per_cycle(table: &toml::Table) -> usize {
+    table
+        .get("sweep")
+        .and_then(|s| s.get("positions_per_cycle"))
+        .and_then(toml::Value::as_integer)
+        .and_then(|n| usize::try_from(n).ok())
+        .unwrap_or(crate::spec::SweepSpec::default().positions_per_cycle as usize)
 }
 
 /// How a pair's problem keys map onto the set file.

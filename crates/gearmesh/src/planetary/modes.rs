@@ -47,6 +47,36 @@ pub struct LumpedSet {
     pub inertia_mass: [f64; 4],
 }
 
+/// What a support spring holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SupportKind {
+    /// A central member's bearing along x.
+    X,
+    /// A central member's bearing along y.
+    Y,
+    /// A central member's torsional support (on u).
+    Torsion,
+    /// A planet pin, radial.
+    PinRadial,
+    /// A planet pin, tangential.
+    PinTangential,
+}
+
+/// A support spring of the lumped model: stiffness k on the deflection bᵀq.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Support {
+    /// Stiffness (N/m).
+    pub k: f64,
+    /// Deflection coefficients (DOF index, value).
+    pub b: Vec<(usize, f64)>,
+    /// The mass it carries (kg): the member's m, or I/r² for a torsional support.
+    pub mass: f64,
+    /// Carrier 0, ring 1, sun 2, planet n at 3 + n − 1.
+    pub member: usize,
+    /// What it holds.
+    pub kind: SupportKind,
+}
+
 /// The type of a mode (Lin & Parker 1999).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -100,7 +130,7 @@ impl LumpedSet {
     }
 
     /// Adds k b bᵀ for the spring with coefficients `b` (index, value).
-    fn spring(k_mat: &mut [f64], n: usize, k: f64, b: &[(usize, f64)]) {
+    pub(crate) fn spring(k_mat: &mut [f64], n: usize, k: f64, b: &[(usize, f64)]) {
         for &(i, bi) in b {
             for &(j, bj) in b {
                 k_mat[i * n + j] += k * bi * bj;
@@ -108,48 +138,101 @@ impl LumpedSet {
         }
     }
 
-    /// The stiffness matrix (row-major, `dof`²).
-    pub fn stiffness(&self) -> Vec<f64> {
-        let n = self.dof();
-        let mut k = vec![0.0; n * n];
-        let (c, r, s) = (0, 3, 6);
-        for m in 0..3 {
-            let o = 3 * m;
-            Self::spring(&mut k, n, self.k_bearing[m], &[(o, 1.0)]);
-            Self::spring(&mut k, n, self.k_bearing[m], &[(o + 1, 1.0)]);
-            Self::spring(&mut k, n, self.k_torsion[m], &[(o + 2, 1.0)]);
-        }
+    /// The mesh deflection vectors b (δ = bᵀq, compression positive): the sun–planet meshes of
+    /// planets 1 … N, then the planet–ring meshes (the module doc's δ_sn, δ_rn).
+    pub fn mesh_vectors(&self) -> Vec<[(usize, f64); 6]> {
+        let (r, s) = (3, 6);
         let (a_s, a_r) = (self.alpha_sun, self.alpha_ring);
-        for (i, &psi) in self.angles.iter().enumerate() {
-            let p = 9 + 3 * i;
-            let (ps, pr) = (psi - a_s, psi + a_r);
-            let sun = [
+        let sun = self.angles.iter().enumerate().map(|(i, &psi)| {
+            let (p, ps) = (9 + 3 * i, psi - a_s);
+            [
                 (s, -ps.sin()),
                 (s + 1, ps.cos()),
                 (s + 2, 1.0),
                 (p, -a_s.sin()),
                 (p + 1, -a_s.cos()),
                 (p + 2, 1.0),
-            ];
-            let ring = [
+            ]
+        });
+        let ring = self.angles.iter().enumerate().map(|(i, &psi)| {
+            let (p, pr) = (9 + 3 * i, psi + a_r);
+            [
                 (r, -pr.sin()),
                 (r + 1, pr.cos()),
                 (r + 2, 1.0),
                 (p, a_r.sin()),
                 (p + 1, -a_r.cos()),
                 (p + 2, -1.0),
-            ];
-            Self::spring(&mut k, n, self.k_sun_mesh, &sun);
-            Self::spring(&mut k, n, self.k_ring_mesh, &ring);
-            let radial = [(p, 1.0), (c, -psi.cos()), (c + 1, -psi.sin())];
-            let tangential = [
-                (p + 1, 1.0),
-                (c, psi.sin()),
-                (c + 1, -psi.cos()),
-                (c + 2, -1.0),
-            ];
-            Self::spring(&mut k, n, self.k_planet_bearing, &radial);
-            Self::spring(&mut k, n, self.k_planet_bearing, &tangential);
+            ]
+        });
+        sun.chain(ring).collect()
+    }
+
+    /// The supports: each central member's bearing (x, y) and torsional spring, then each
+    /// planet's pin, radial and tangential (the module doc's pin deflections), with the mass
+    /// each spring carries (for its damping ratio) and its kind.
+    pub fn supports(&self) -> Vec<Support> {
+        let mut out = Vec::with_capacity(9 + 2 * self.angles.len());
+        for m in 0..3 {
+            let o = 3 * m;
+            for (d, kind) in [(0, SupportKind::X), (1, SupportKind::Y)] {
+                out.push(Support {
+                    k: self.k_bearing[m],
+                    b: vec![(o + d, 1.0)],
+                    mass: self.mass[m],
+                    member: m,
+                    kind,
+                });
+            }
+            out.push(Support {
+                k: self.k_torsion[m],
+                b: vec![(o + 2, 1.0)],
+                mass: self.inertia_mass[m],
+                member: m,
+                kind: SupportKind::Torsion,
+            });
+        }
+        let c = 0;
+        for (i, &psi) in self.angles.iter().enumerate() {
+            let p = 9 + 3 * i;
+            out.push(Support {
+                k: self.k_planet_bearing,
+                b: vec![(p, 1.0), (c, -psi.cos()), (c + 1, -psi.sin())],
+                mass: self.mass[3],
+                member: 3 + i,
+                kind: SupportKind::PinRadial,
+            });
+            out.push(Support {
+                k: self.k_planet_bearing,
+                b: vec![
+                    (p + 1, 1.0),
+                    (c, psi.sin()),
+                    (c + 1, -psi.cos()),
+                    (c + 2, -1.0),
+                ],
+                mass: self.mass[3],
+                member: 3 + i,
+                kind: SupportKind::PinTangential,
+            });
+        }
+        out
+    }
+
+    /// The stiffness matrix (row-major, `dof`²): the supports and the mesh springs at k_sp, k_rp.
+    pub fn stiffness(&self) -> Vec<f64> {
+        let n = self.dof();
+        let mut k = vec![0.0; n * n];
+        for s in self.supports() {
+            Self::spring(&mut k, n, s.k, &s.b);
+        }
+        let planets = self.angles.len();
+        for (i, b) in self.mesh_vectors().iter().enumerate() {
+            let km = if i < planets {
+                self.k_sun_mesh
+            } else {
+                self.k_ring_mesh
+            };
+            Self::spring(&mut k, n, km, b);
         }
         k
     }

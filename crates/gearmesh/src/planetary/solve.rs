@@ -4,12 +4,14 @@
 
 use std::collections::HashMap;
 
+use super::dynamics::{SetDynamicsConfig, SetModel};
 use super::excitation::{coefficients, net_excitation, NetHarmonic, PhasedMeshes, SetGeometry};
 use super::modes::{LumpedSet, Mode};
 use super::sharing::{Sharing, SharingModel};
 use super::{Fixed, PlanetarySet};
 use crate::deviations::PreparedDeviations;
 use crate::dynamics::model::{disk_inertia, disk_mass, STEEL_DENSITY};
+use crate::dynamics::DynamicsError;
 use crate::mesh_cycle::{PositionError, SweepPoint};
 use crate::model::PreparedPair;
 use crate::Analysis;
@@ -45,6 +47,9 @@ pub struct MeshResult {
     pub k_mesh: Vec<f64>,
     /// δ_LSTE at each position (m).
     pub lste: Vec<f64>,
+    /// δ_NSTE at each position (m): the unloaded transmission error, the displacement
+    /// excitation of the mesh spring in the set's dynamics.
+    pub nste: Vec<f64>,
     /// Mean K_mesh (N/m).
     pub k_mean: f64,
 }
@@ -84,17 +89,28 @@ pub struct SetResult {
     pub modes: Vec<Mode>,
     /// Notes: planets whose path opened.
     pub warnings: Vec<String>,
+    /// The sun–planet and planet–ring [`Curves`] at the equal share: the mesh springs of a
+    /// planet whose path opened, in the set's dynamics (a mesh that can close again).
+    #[serde(skip)]
+    pub nominal_curves: [Curves; 2],
 }
 
-/// K_mesh and δ_LSTE over one mesh cycle of a pair at `force` (N), by the engine's driver.
+/// K_mesh, δ_LSTE and δ_NSTE over one mesh cycle of a pair.
+pub type Curves = [Vec<f64>; 3];
+
+/// The [`Curves`] of a pair at `force` (N), by the engine's driver.
 fn curve(
     a: &Analysis,
     prep: &PreparedPair,
     dev: &PreparedDeviations,
     force: f64,
-) -> Result<(Vec<f64>, Vec<f64>), PositionError> {
+) -> Result<Curves, PositionError> {
     let n = a.sweep().positions_per_cycle;
-    let (mut k, mut e) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut k, mut e, mut u) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
     let sweep = crate::mesh_cycle::Sweep::cycles(n, 1);
     crate::driver::SweepDriver::over(
         a,
@@ -107,8 +123,9 @@ fn curve(
     .run(&mut |p: &SweepPoint| {
         k.push(p.result.k_mesh);
         e.push(p.result.lste);
+        u.push(p.result.nste);
     })?;
-    Ok((k, e))
+    Ok([k, e, u])
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -120,7 +137,7 @@ struct Pair<'a> {
     analysis: &'a Analysis,
     prepared: PreparedPair,
     deviations: PreparedDeviations,
-    cache: HashMap<u64, (Vec<f64>, Vec<f64>)>,
+    cache: HashMap<u64, Curves>,
 }
 
 impl<'a> Pair<'a> {
@@ -133,7 +150,7 @@ impl<'a> Pair<'a> {
         }
     }
 
-    fn at(&mut self, force: f64) -> Result<(Vec<f64>, Vec<f64>), PositionError> {
+    fn at(&mut self, force: f64) -> Result<Curves, PositionError> {
         if let Some(c) = self.cache.get(&force.to_bits()) {
             return Ok(c.clone());
         }
@@ -239,8 +256,8 @@ impl PlanetarySet {
         let mut pairs = [Pair::new(&self.sun_planet), Pair::new(&self.planet_ring)];
         let nominal = self.sun_planet.force();
         let nominal_k = [
-            mean(&pairs[0].at(nominal)?.0),
-            mean(&pairs[1].at(nominal)?.0),
+            mean(&pairs[0].at(nominal)?[0]),
+            mean(&pairs[1].at(nominal)?[0]),
         ];
         let sharing = self
             .sharing_model(nominal_k)
@@ -256,14 +273,14 @@ impl PlanetarySet {
                     MeshKind::SunPlanet => format!("sun-planet {}", i + 1),
                     MeshKind::PlanetRing => format!("planet {}-ring", i + 1),
                 };
-                let (k_mesh, lste) = if f > 0.0 {
+                let [k_mesh, lste, nste] = if f > 0.0 {
                     pairs[pair].at(f)?
                 } else {
                     if pair == 0 {
                         warnings.push(format!("planet {}: its pin error opens its load path, it carries no load (K_mesh and TE of its meshes set to 0)", i + 1));
                     }
                     let n = self.sun_planet.sweep().positions_per_cycle;
-                    (vec![0.0; n], vec![0.0; n])
+                    [vec![0.0; n], vec![0.0; n], vec![0.0; n]]
                 };
                 meshes.push(MeshResult {
                     name,
@@ -274,13 +291,16 @@ impl PlanetarySet {
                     k_mean: mean(&k_mesh),
                     k_mesh,
                     lste,
+                    nste,
                 });
             }
         }
         let net = self.net(&meshes);
         let lumped = self.lumped(nominal_k);
         let modes = lumped.modes();
+        let nominal_curves = [pairs[0].at(nominal)?, pairs[1].at(nominal)?];
         Ok(SetResult {
+            nominal_curves,
             meshes,
             sharing,
             nominal_k,
@@ -289,6 +309,39 @@ impl PlanetarySet {
             modes,
             warnings,
         })
+    }
+
+    /// The set's dynamic model (docs/model.md §26.6) for a solved set `r`: the planet loads of
+    /// the lumped model itself (its static solution with every mesh at the equal share's curves:
+    /// compliant pins and bearings share a pin error differently from the rigid-pin §26.3), then
+    /// each mesh's curves at its planet's load (the equal share's for a planet that carries none).
+    pub fn dynamic_model(
+        &self,
+        r: &SetResult,
+        cfg: &SetDynamicsConfig,
+    ) -> Result<SetModel, DynamicsError> {
+        let curves = |m: &MeshResult| match m.kind {
+            MeshKind::SunPlanet => &r.nominal_curves[0],
+            MeshKind::PlanetRing => &r.nominal_curves[1],
+        };
+        let mut at = r.clone();
+        for m in &mut at.meshes {
+            let [k, l, u] = curves(m).clone();
+            (m.k_mesh, m.lste, m.nste, m.force_n) = (k, l, u, self.sun_planet.force());
+        }
+        let loads = SetModel::new(self, &at, cfg)?.static_loads();
+        let mut pairs = [Pair::new(&self.sun_planet), Pair::new(&self.planet_ring)];
+        for (m, &f) in at.meshes.iter_mut().zip(&loads) {
+            m.force_n = f;
+            if f > 0.0 {
+                let pair = &mut pairs[usize::from(m.kind == MeshKind::PlanetRing)];
+                let [k, l, u] = pair
+                    .at(f)
+                    .map_err(|e| DynamicsError::Excitation(format!("{}: {e}", m.name)))?;
+                (m.k_mesh, m.lste, m.nste) = (k, l, u);
+            }
+        }
+        SetModel::new(self, &at, cfg)
     }
 
     /// The phased net excitation of solved meshes: f = k̄ (δ_LSTE − mean) per mesh.
