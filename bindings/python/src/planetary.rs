@@ -54,7 +54,8 @@ fn columns<'py, T, D: Rows<T>>(
 
 /// Solves a planetary set: private half of `gearmesh.planetary`, returning a dict with
 /// `summary` (`summary.json`), `meshes`, `trace`, `planet_loads`, `net_excitation`, `modes`
-/// and `load_sharing` (each a dict of columns, as the CSV files of the CLI).
+/// and `load_sharing` (each a dict of columns, as the CSV files of the CLI), `warnings`, and
+/// with `[dynamics]` `dynamics`, `dynamic_meshes` and `dynamic_spectra` (else None).
 #[pyfunction]
 #[pyo3(signature = (config=None))]
 pub fn _planetary<'py>(
@@ -64,8 +65,26 @@ pub fn _planetary<'py>(
     let text = set_text(config)?;
     let set = PlanetarySet::parse(&text).map_err(BindError::Input)?;
     let r = py.detach(|| set.solve()).map_err(BindError::Solve)?;
+    let dynamics = py
+        .detach(|| gearmesh_report::planetary_dynamics::run_dynamics(&set, &r))
+        .map_err(crate::errors::failure)?;
+    let (summary, warnings) = report::full_summary(&set, &r, dynamics.as_deref());
     let out = PyDict::new(py);
-    out.set_item("summary", json_to_py(py, &report::summary_json(&set, &r))?)?;
+    out.set_item("summary", json_to_py(py, &summary)?)?;
+    out.set_item("warnings", warnings)?;
+    match &dynamics {
+        Some(speeds) => {
+            use gearmesh_report::planetary_dynamics as pd;
+            out.set_item("dynamics", columns(py, &pd::SpeedTable, speeds)?)?;
+            out.set_item("dynamic_meshes", columns(py, &pd::MeshTable, speeds)?)?;
+            out.set_item("dynamic_spectra", columns(py, &pd::SpectrumTable, speeds)?)?;
+        }
+        None => {
+            for name in ["dynamics", "dynamic_meshes", "dynamic_spectra"] {
+                out.set_item(name, py.None())?;
+            }
+        }
+    }
     out.set_item("meshes", columns(py, &report::MeshTable, &r.meshes)?)?;
     out.set_item("trace", columns(py, &report::TraceTable, &r.meshes)?)?;
     out.set_item(

@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 
 use gearmesh::Analysis;
 use gearmesh_report::unit::{self, StageResults};
-use gearmesh_rexs::toml_out::{stage_file_name, stage_toml, unit_toml};
+use gearmesh_rexs::toml_out::{
+    planetary_file_name, planetary_toml, stage_file_name, stage_toml, unit_toml,
+};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -81,12 +83,35 @@ fn unit_table(
     Ok(Some(table))
 }
 
-/// Imports the cylindrical stages of a REXS file (`.rexs` XML or `.rexsj` JSON, REXS 1.0–1.5)
-/// as `gearmesh import` does: a dict with `stages` (one config per stage, as `gearmesh.run`
-/// takes it), `warnings` (the defaults, placeholders and skipped components, as strings) and
-/// `unit` (the stages as one unit config for `gearmesh.run_unit`, or None when the stages are
-/// not one chain). A file that cannot be imported, or a stage the engine refuses, raises
-/// `ValueError` (every problem).
+/// The planetary set configs of `unit` (the set files of `gearmesh import`), each validated by
+/// the engine's set parser; every problem of every set at once.
+fn planetary_tables(unit: &gearmesh_rexs::Unit, source: &str) -> BindResult<Vec<toml::Table>> {
+    let mut problems = Vec::new();
+    let mut out = Vec::new();
+    for k in 1..=unit.planetary.len() {
+        let text = planetary_toml(unit, k, source);
+        let name = planetary_file_name(unit, k);
+        match gearmesh::planetary::PlanetarySet::parse_named(&name, &text) {
+            Ok(_) => out.push(
+                toml::from_str::<toml::Table>(&text)
+                    .map_err(|e| BindError::Internal(format!("{name} does not read back: {e}")))?,
+            ),
+            Err(e) => problems.extend(e),
+        }
+    }
+    if !problems.is_empty() {
+        return Err(BindError::Input(gearmesh::InputError { problems }));
+    }
+    Ok(out)
+}
+
+/// Imports the cylindrical and planetary stages of a REXS file (`.rexs` XML or `.rexsj` JSON,
+/// REXS 1.0–1.5) as `gearmesh import` does: a dict with `stages` (one config per cylindrical
+/// stage, as `gearmesh.run` takes it), `planetary` (one set config per planetary stage, as
+/// `gearmesh.planetary` takes it), `warnings` (the defaults, placeholders and skipped
+/// components, as strings) and `unit` (the cylindrical stages as one unit config for
+/// `gearmesh.run_unit`, or None when they are not one chain). A file that cannot be imported,
+/// or a stage or set the engine refuses, raises `ValueError` (every problem).
 #[pyfunction]
 pub fn import_rexs<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
     let unit = gearmesh_rexs::read_file(&path)
@@ -100,13 +125,31 @@ pub fn import_rexs<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, P
         .map(|t| toml::from_str::<toml::Table>(t))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| BindError::Internal(format!("a stage input does not read back: {e}")))?;
-    let unit_config = unit_table(&unit, &source, &tables, &mut warnings)?;
+    let sets = planetary_tables(&unit, &source)?;
+    for (k, p) in unit.planetary.iter().enumerate() {
+        let name = planetary_file_name(&unit, k + 1);
+        warnings.extend(
+            p.notes
+                .iter()
+                .map(|n| format!("planetary set {} ({name}): {n}", k + 1)),
+        );
+    }
+    let unit_config = if tables.is_empty() {
+        None
+    } else {
+        unit_table(&unit, &source, &tables, &mut warnings)?
+    };
     let out = PyDict::new(py);
     let stages = PyList::empty(py);
     for t in &tables {
         stages.append(table_to_py(py, t)?)?;
     }
     out.set_item("stages", stages)?;
+    let planetary = PyList::empty(py);
+    for t in &sets {
+        planetary.append(table_to_py(py, t)?)?;
+    }
+    out.set_item("planetary", planetary)?;
     out.set_item("warnings", warnings)?;
     match &unit_config {
         Some(t) => out.set_item("unit", table_to_py(py, t)?)?,

@@ -61,3 +61,38 @@ def test_a_bad_set_raises_with_every_problem():
         gearmesh.planetary(text)
     assert "planetary.fixed" in str(e.value)
     assert "(24 + 96)/7" in str(e.value)
+
+
+def test_a_sets_dynamics_match_the_cli_and_balance_the_sun_torque(tmp_path, cli):
+    # The run-up example at three speeds: Python's tables are the CLI's files, and the mean
+    # sun-planet forces add up to the sun torque over its base radius (equilibrium of the time
+    # averages over a steady record; 1e-6 as the steady tolerance; docs/model.md §26.6).
+    text = (REPO / "examples" / "planetary_runup.toml").read_text()
+    start = text.index("speed_rpm = [")
+    end = text.index("]", start) + 1
+    text = text[:start] + "speed_rpm = [1500.0, 3000.0, 4500.0]" + text[end:]
+    path = tmp_path / "set.toml"
+    path.write_text(text)
+    r = gearmesh.planetary(path)
+    d = r.dynamics
+    assert d["speeds_rpm"] == [1500.0, 3000.0, 4500.0]
+    assert d["unsteady_speeds_rpm"] == []
+    table = r.to_pandas("dynamic_meshes")
+    at = table[table["speed_rpm"] == 3000.0]
+    sun = at[at["mesh"].str.startswith("sun-planet")]
+    r_bs = 0.024 * math.cos(math.radians(20.0))
+    assert sun["mean_force_n"].sum() == pytest.approx(300.0 / r_bs, rel=1e-6)
+    assert d["dynamic_factor_max"] == pytest.approx(r.to_pandas("dynamics")["dynamic_factor"].max())
+    spectra = r.to_pandas("dynamic_spectra")
+    assert set(spectra["member"]) == {"sun", "ring", "carrier"}
+    assert set(spectra[spectra["member"] == "ring"]["direction"]) == {"x", "y", "torque"}
+    out = tmp_path / "out"
+    subprocess.run(
+        [str(cli), "run", str(path), "-o", str(out), "--no-plots", "-q"],
+        check=True,
+    )
+    cli = json.loads((out / "summary.json").read_text())["planetary"]["dynamics"]
+    assert cli == d
+    assert (out / "planetary_dynamic_spectra.csv").exists()
+    # Without [dynamics] the dynamics tables are absent.
+    assert gearmesh.planetary(EXAMPLE).dynamics is None

@@ -78,12 +78,9 @@ fn planetary_files(
     for k in 1..=unit.planetary.len() {
         let text = planetary_toml(unit, k, source);
         let name = planetary_file_name(unit, k);
-        match gearmesh::planetary::PlanetarySet::parse(&text) {
+        match gearmesh::planetary::PlanetarySet::parse_named(&name, &text) {
             Ok(_) => sets.push((name, text)),
-            Err(e) => problems.extend(e.problems.into_iter().map(|mut p| {
-                p.key = format!("{name}: {}", p.key);
-                p
-            })),
+            Err(e) => problems.extend(e),
         }
     }
     sets

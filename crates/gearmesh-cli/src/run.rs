@@ -118,7 +118,7 @@ pub fn run_planetary(
     match args.format {
         Format::Json => print_json(args, "summary.json", out)?,
         Format::Csv | Format::Parquet if !args.quiet => {
-            print(out, &planetary::summary_text(set, &opts, &outcome.result))?
+            print(out, &planetary::summary_text(set, &opts, &outcome))?
         }
         Format::Csv | Format::Parquet => {}
     }

@@ -160,7 +160,12 @@ fn produced() -> BTreeSet<String> {
             "--tooth-outline".into(),
             "k".into(),
         ],
-        vec!["run".into(), ex("planetary.toml"), "-o".into(), "m".into()],
+        vec![
+            "run".into(),
+            ex("planetary_runup.toml"),
+            "-o".into(),
+            "m".into(),
+        ],
         vec![
             "import".into(),
             ex("two_stage_unit.rexs"),

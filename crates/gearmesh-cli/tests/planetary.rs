@@ -92,3 +92,72 @@ fn a_bad_set_exits_2_with_every_problem() {
     assert!(e.contains("collide"), "{e}");
     assert!(!dir.path().join("out").exists());
 }
+
+/// The run-up example with `speeds` in place of its speed list.
+fn runup(dir: &Path, speeds: &str) -> PathBuf {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/planetary_runup.toml"),
+    )
+    .unwrap();
+    let start = text.find("speed_rpm = [").unwrap();
+    let end = start + text[start..].find(']').unwrap() + 1;
+    let path = dir.join("set.toml");
+    std::fs::write(
+        &path,
+        format!("{}speed_rpm = {speeds}{}", &text[..start], &text[end..]),
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn a_set_with_dynamics_writes_its_response() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = runup(dir.path(), "[2000.0, 4500.0]");
+    let out = gearmesh(&["run", set.to_str().unwrap(), "-o", "out"], dir.path());
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let t = text(&out.stdout);
+    assert!(
+        t.contains("dynamics: 2 speeds, largest dynamic factor"),
+        "{t}"
+    );
+    let files = entries(&dir.path().join("out"));
+    for f in [
+        "planetary_dynamics.csv",
+        "planetary_dynamic_meshes.csv",
+        "planetary_dynamic_spectra.csv",
+        "fig_p4_dynamics.png",
+        "fig_p4_dynamics.svg",
+    ] {
+        assert!(files.iter().any(|x| x == f), "{f} not in {files:?}");
+    }
+    let v: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let d = &v["planetary"]["dynamics"];
+    assert_eq!(d["speeds_rpm"], serde_json::json!([2000.0, 4500.0]));
+    // 4500 rpm: mesh order 2 (2880 Hz) meets the 2887 Hz rotational mode.
+    assert_eq!(
+        d["speed_of_dynamic_factor_max_rpm"],
+        serde_json::json!(4500.0)
+    );
+    assert!(d["dynamic_factor_max"].as_f64().unwrap() > 1.5);
+    let csv = std::fs::read_to_string(dir.path().join("out/planetary_dynamic_meshes.csv")).unwrap();
+    // A header and 2 speeds × 6 meshes.
+    assert_eq!(csv.lines().count(), 13, "{csv}");
+}
+
+#[test]
+fn a_set_too_slow_for_its_modes_is_refused_before_anything_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = runup(dir.path(), "[0.1, 1000.0]");
+    let out = gearmesh(&["run", set.to_str().unwrap(), "-o", "out"], dir.path());
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    let e = text(&out.stderr);
+    assert!(
+        e.contains("dynamics.speed_rpm") && e.contains("lowest speed allowed"),
+        "{e}"
+    );
+    assert!(!dir.path().join("out").exists());
+}

@@ -13,6 +13,7 @@ pub mod fourier;
 pub mod outline;
 pub mod output_dir;
 pub mod planetary;
+pub mod planetary_dynamics;
 pub mod plots;
 pub mod reference;
 pub mod run;

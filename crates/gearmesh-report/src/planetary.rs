@@ -12,7 +12,8 @@
 //! | `load_sharing.csv` | K_γ against planet 1's tangential pin error, fixed and floating sun |
 //! | `summary.json` | `planetary.mesh_phases`, `planetary.load_sharing_factor`, `planetary.modes`, … |
 //!
-//! and the figures `fig_p1_phasing`, `fig_p2_net_excitation`, `fig_p3_load_sharing` (PNG, SVG).
+//! and the figures `fig_p1_phasing`, `fig_p2_net_excitation`, `fig_p3_load_sharing` (PNG, SVG);
+//! with `[dynamics]` also the tables of [`crate::planetary_dynamics`] and `fig_p4_dynamics`.
 
 use std::io::Write;
 
@@ -306,11 +307,34 @@ pub fn summary_json(set: &PlanetarySet, r: &SetResult) -> serde_json::Value {
     })
 }
 
+/// `summary.json` of a run with its dynamics (`planetary.dynamics`) and every warning (the
+/// solve's and the unsteady speeds'), which it also returns: the CLI's and Python's one summary.
+pub fn full_summary(
+    set: &PlanetarySet,
+    r: &SetResult,
+    dynamics: Option<&[gearmesh::planetary::dynamics::SetSpeedResult]>,
+) -> (serde_json::Value, Vec<String>) {
+    let mut summary = summary_json(set, r);
+    let mut notes = r.warnings.clone();
+    if let Some(speeds) = dynamics {
+        use crate::planetary_dynamics as pd;
+        let w = pd::warnings(set, speeds);
+        summary["planetary"]["dynamics"] = pd::summary_json(speeds);
+        if let Some(list) = summary["warnings"].as_array_mut() {
+            list.extend(w.iter().cloned().map(serde_json::Value::String));
+        }
+        notes.extend(w);
+    }
+    (summary, notes)
+}
+
 /// What a set run produced.
 #[derive(Debug)]
 pub struct PlanetaryOutcome {
     /// The solved set.
     pub result: SetResult,
+    /// Its dynamics at every speed of `[dynamics]`, if the file has one.
+    pub dynamics: Option<Vec<gearmesh::planetary::dynamics::SetSpeedResult>>,
     /// Files written, sorted.
     pub files: Vec<String>,
     /// Notes of the commit and the run's warnings.
@@ -354,20 +378,39 @@ pub fn run_planetary(set: &PlanetarySet, opts: &RunOptions) -> Result<PlanetaryO
         SharingTable,
         &sharing_rows(set, &result),
     )?;
+    let dynamics = crate::planetary_dynamics::run_dynamics(set, &result)?;
+    if let Some(speeds) = &dynamics {
+        use crate::planetary_dynamics as pd;
+        table(&staging, "planetary_dynamics.csv", pd::SpeedTable, speeds)?;
+        table(
+            &staging,
+            "planetary_dynamic_meshes.csv",
+            pd::MeshTable,
+            speeds,
+        )?;
+        table(
+            &staging,
+            "planetary_dynamic_spectra.csv",
+            pd::SpectrumTable,
+            speeds,
+        )?;
+    }
+    let (summary, mut notes) = full_summary(set, &result, dynamics.as_deref());
     let mut w = staging.create("summary.json")?;
-    serde_json::to_writer_pretty(&mut w, &summary_json(set, &result))
+    serde_json::to_writer_pretty(&mut w, &summary)
         .map_err(anyhow::Error::from)
         .and_then(|()| w.flush().map_err(anyhow::Error::from))
         .context("writing summary.json")?;
     drop(w);
     if opts.plots {
-        render_planetary(staging.dir(), set, &result).context("drawing the set's figures")?;
+        render_planetary(staging.dir(), set, &result, dynamics.as_deref())
+            .context("drawing the set's figures")?;
     }
     let files = staging.files().context("listing the results")?;
-    let mut notes = result.warnings.clone();
     notes.extend(staging.commit("gearmesh run")?);
     Ok(PlanetaryOutcome {
         result,
+        dynamics,
         files,
         notes,
     })
@@ -377,19 +420,23 @@ pub fn run_planetary(set: &PlanetarySet, opts: &RunOptions) -> Result<PlanetaryO
 /// load): refused before anything is written when that exceeds `--max-positions`.
 fn check_work(set: &PlanetarySet, opts: &RunOptions) -> Result<(), Failure> {
     let per = set.sun_planet().sweep().positions_per_cycle as u64;
-    let work = per.saturating_mul(2 * (set.planets() as u64 + 1));
+    let n = set.planets() as u64;
+    // With [dynamics] every mesh once more, at the lumped model's planet loads.
+    let cycles = 2 * (n + 1) + if set.dynamics().is_some() { 2 * n } else { 0 };
+    let work = per.saturating_mul(cycles);
     if work <= opts.max_positions {
         return Ok(());
     }
     Err(Failure::input(
         "--max-positions",
         &opts.max_positions.to_string(),
-        format!("this set would solve up to {work} positions (2(N + 1) mesh cycles of {per}); reduce sweep.positions_per_cycle or raise the limit with --max-positions {work}"),
+        format!("this set would solve up to {work} positions ({cycles} mesh cycles of {per}: 2(N + 1), and 2N more with [dynamics]); reduce sweep.positions_per_cycle or raise the limit with --max-positions {work}"),
     ))
 }
 
 /// The lines `gearmesh run` prints after a set run.
-pub fn summary_text(set: &PlanetarySet, opts: &RunOptions, r: &SetResult) -> String {
+pub fn summary_text(set: &PlanetarySet, opts: &RunOptions, outcome: &PlanetaryOutcome) -> String {
+    let r = &outcome.result;
     let (zs, zp, zr) = set.teeth();
     let mut t = format!(
         "gearmesh: planetary set z = {zs}/{zp}/{zr}, {} planets, {} fixed, ratio {:.4}, {:.4} N·m on the sun\n",
@@ -417,6 +464,19 @@ pub fn summary_text(set: &PlanetarySet, opts: &RunOptions, r: &SetResult) -> Str
         })
         .collect();
     t.push_str(&format!("  modes: {}, …\n", first.join(", ")));
+    if let Some(speeds) = &outcome.dynamics {
+        if let Some(top) = speeds
+            .iter()
+            .max_by(|a, b| a.dynamic_factor.total_cmp(&b.dynamic_factor))
+        {
+            t.push_str(&format!(
+                "  dynamics: {} speeds, largest dynamic factor {:.4} at {} rpm (planetary_dynamics.csv, fig_p4_dynamics)\n",
+                speeds.len(),
+                top.dynamic_factor,
+                crate::export::num(top.speed_rpm)
+            ));
+        }
+    }
     t.push_str(&format!(
         "results in {} (planetary_meshes.csv, net_excitation.csv, modes.csv, summary.json)\n",
         opts.out.display()

@@ -227,6 +227,13 @@ pub const OTHER_COLUMN_DOCS: &[(&str, &str, &str)] = &[
     ("modes.csv", "frequency_hz, type, multiplicity", "natural frequency (Hz) of Lin & Parker's model, rotational, translational or planet, and how many modes share it (docs/model.md §26.5)"),
     ("modes.csv", "central_rotation_share, central_translation_share", "share of the modes' kinetic energy in the sun's, ring's and carrier's rotation and translation"),
     ("load_sharing.csv", "pin_error_tangential_um, load_sharing_factor_fixed_sun, load_sharing_factor_floating_sun", "planet 1's tangential pin error (µm) and K_γ with a fixed and a floating sun"),
+    ("planetary_dynamics.csv", "speed_rpm, mesh_frequency_hz, dynamic_factor", "a planetary set with `[dynamics]`: the input member's speed (rpm), the mesh frequency (Hz) and the largest dynamic over static mesh force of the set's meshes (docs/model.md §26.6)"),
+    ("planetary_dynamics.csv", "load_sharing_factor_dynamic, load_sharing_factor_static", "max over time and planets of N F_sn(t)/Σ F_sm(t) (Kahraman 1994), and the static one of the same model (compliant pins)"),
+    ("planetary_dynamics.csv", "contact_loss_fraction, steady, response_periods, steps_per_mesh_cycle", "the largest share of time steps a mesh spent with its drive flanks apart, whether the speed reached a steady state, its period in mesh cycles and the time steps per mesh cycle"),
+    ("planetary_dynamic_meshes.csv", "speed_rpm, mesh, static_force_n, mean_force_n, max_force_n, min_force_n", "one row per speed and mesh: the static load in the dynamic model and the mean, largest and smallest dynamic mesh force (N)"),
+    ("planetary_dynamic_meshes.csv", "dynamic_factor, contact_loss_fraction", "the mesh's largest over static force and its share of time steps with the drive flanks apart"),
+    ("planetary_dynamic_spectra.csv", "speed_rpm, member, direction, mesh_order, frequency_hz", "one row per speed, central member (sun, ring, carrier), direction (x, y: bearing force; torque: the fixed member's support) and mesh order 1 … 10, with its frequency (Hz)"),
+    ("planetary_dynamic_spectra.csv", "amplitude, unit, mean, rms", "the amplitude of that order, its unit (N, or N·m for torque), and the channel's mean and RMS fluctuation over the record"),
 ];
 
 /// The output-column reference as Markdown.
@@ -309,7 +316,11 @@ mod tests {
         };
         use crate::table::Columns;
         let text = columns_markdown();
-        let tables: [Box<dyn Columns>; 6] = [
+        use crate::planetary_dynamics as pd;
+        let tables: [Box<dyn Columns>; 9] = [
+            Box::new(pd::SpeedTable),
+            Box::new(pd::MeshTable),
+            Box::new(pd::SpectrumTable),
             Box::new(MeshTable),
             Box::new(TraceTable),
             Box::new(PlanetLoadTable),

@@ -4,7 +4,10 @@
 //! error on planet 1, 180 positions per cycle): the parse and validation of the set (both
 //! meshes' `Analysis`), the whole quasi-static solve (the two pairs prepared, the meshes at the
 //! equal share and at each planet's load, sharing, net excitation, modes), and the modal
-//! analysis alone (18 DOF for N = 3, 27 for N = 6).
+//! analysis alone (18 DOF for N = 3, 27 for N = 6); the set's dynamics (docs/model.md §26.6):
+//! the dynamic model built (the lumped statics, each mesh again at its planet's load) and one
+//! speed, 3000 rpm of the sun (960 Hz, 441 steps per mesh cycle), from the static state to its
+//! steady state and a recorded revolution, on one thread.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearmesh::planetary::PlanetarySet;
@@ -35,6 +38,24 @@ fn benches(c: &mut Criterion) {
     six.angles = (0..6).map(|i| PI * i as f64 / 3.0).collect();
     g.bench_function("modes N = 6 (27 DOF)", |b| {
         b.iter(|| black_box(six.modes().len()))
+    });
+    let dynamic =
+        PlanetarySet::parse(&format!("{text}\n[dynamics]\nspeed_rpm = 3000.0\n")).unwrap();
+    let r = dynamic.solve().unwrap();
+    let cfg = dynamic.dynamics().unwrap().clone();
+    g.bench_function("dynamics: build the model", |b| {
+        b.iter(|| {
+            black_box(
+                dynamic
+                    .dynamic_model(&r, &cfg)
+                    .unwrap()
+                    .highest_frequency_hz(),
+            )
+        })
+    });
+    let model = dynamic.dynamic_model(&r, &cfg).unwrap();
+    g.bench_function("dynamics: one speed (3000 rpm)", |b| {
+        b.iter(|| black_box(model.simulate(&cfg, 3000.0, None).unwrap().0.dynamic_factor))
     });
     g.finish();
 }

@@ -222,6 +222,20 @@ impl PlanetarySet {
         })
     }
 
+    /// [`Self::parse`] of a file named `name` (an import's output): its problems keyed
+    /// `NAME: key`, so that those of several files can be reported at once.
+    pub fn parse_named(name: &str, text: &str) -> Result<Self, Vec<InputProblem>> {
+        Self::parse(text).map_err(|e| {
+            e.problems
+                .into_iter()
+                .map(|mut p| {
+                    p.key = format!("{name}: {}", p.key);
+                    p
+                })
+                .collect()
+        })
+    }
+
     /// The same set with other pin errors (m, one per planet): K_γ against pin error.
     pub fn with_pin_errors(&self, tangential_m: Vec<f64>, radial_m: Vec<f64>) -> Self {
         let mut s = self.clone();

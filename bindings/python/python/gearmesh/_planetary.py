@@ -3,27 +3,49 @@
 ``planetary(config)`` solves a set file (``[planetary]`` with ``[planetary.sun]``,
 ``[planetary.planet]``, ``[planetary.ring]``, ``[pair]``, ``[load]``) as ``gearmesh run SET.toml``
 does: every mesh by the pair engine at its phase and load, the planet load sharing with pin
-errors, the net excitation on sun, ring and carrier, and the modes of the lumped model.
+errors, the net excitation on sun, ring and carrier, the modes of the lumped model, and with
+``[dynamics]`` the set's response over a speed range (docs/model.md §26.6).
 """
 
 from __future__ import annotations
 
-from typing import Any, Dict, List
+import warnings
 
-from ._gearmesh import _planetary
+from typing import Any, Dict, List, Optional
+
+from ._gearmesh import GearmeshWarning, _planetary
+from ._warnings import RunWarning
 
 #: The tables of a set's run (the CSV files of ``gearmesh run``, without ``.csv``).
 TABLES = ("meshes", "trace", "planet_loads", "net_excitation", "modes", "load_sharing")
+#: The tables of a set's ``[dynamics]`` (``planetary_dynamics.csv``,
+#: ``planetary_dynamic_meshes.csv``, ``planetary_dynamic_spectra.csv``).
+DYNAMICS_TABLES = ("dynamics", "dynamic_meshes", "dynamic_spectra")
 
 
 class PlanetaryResult:
     """A planetary set's run: ``summary`` (``summary.json`` as a dict: ``planetary.mesh_phases``,
     ``planetary.load_sharing_factor``, ``planetary.modes``, …), each table as a dict of columns
-    (``tables["net_excitation"]["amplitude"]``) and :meth:`to_pandas` for a DataFrame."""
+    (``tables["net_excitation"]["amplitude"]``; with ``[dynamics]`` also ``dynamics``,
+    ``dynamic_meshes`` and ``dynamic_spectra``), ``warnings`` (the run's, as strings) and
+    :meth:`to_pandas` for a DataFrame."""
 
     def __init__(self, raw: Dict[str, Any]):
         self.summary: Dict[str, Any] = raw["summary"]
         self.tables: Dict[str, Dict[str, List[Any]]] = {t: raw[t] for t in TABLES}
+        for t in DYNAMICS_TABLES:
+            if raw.get(t) is not None:
+                self.tables[t] = raw[t]
+        self.warnings: List[RunWarning] = [RunWarning(w) for w in raw.get("warnings", [])]
+        for w in self.warnings:
+            warnings.warn(str(w), GearmeshWarning, stacklevel=3)
+
+    @property
+    def dynamics(self) -> Optional[Dict[str, Any]]:
+        """``summary["planetary"]["dynamics"]`` (largest dynamic factor and load sharing with their
+        speeds, speeds with contact loss or without a steady state), or None without
+        ``[dynamics]``."""
+        return self.summary["planetary"].get("dynamics")
 
     @property
     def load_sharing_factor(self) -> float:
@@ -41,9 +63,10 @@ class PlanetaryResult:
         return list(self.summary["planetary"]["modes"])
 
     def to_pandas(self, table: str = "net_excitation") -> Any:
-        """Table ``table`` (one of :data:`TABLES`) as a pandas DataFrame."""
+        """Table ``table`` (one of :data:`TABLES`, or of :data:`DYNAMICS_TABLES` with
+        ``[dynamics]``) as a pandas DataFrame."""
         if table not in self.tables:
-            raise ValueError(f"table must be one of {', '.join(TABLES)}, not {table!r}")
+            raise ValueError(f"table must be one of {', '.join(self.tables)}, not {table!r}")
         try:
             import pandas as pd
         except ImportError as e:  # pragma: no cover - pandas is optional

@@ -5,12 +5,14 @@
 use std::path::Path;
 
 use anyhow::Result;
+use gearmesh::planetary::dynamics::SetSpeedResult;
 use gearmesh::planetary::excitation::{Direction, Member};
+use gearmesh::planetary::modes::ModeType;
 use gearmesh::planetary::{MeshKind, MeshResult, PlanetarySet, SetResult};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{axes, colour, err, line_style, pf, px, save, Figure, FAMILY};
+use super::{axes, colour, err, line_style, pf, pu, px, save, Figure, FAMILY};
 
 /// File names (without extension) of the set's figures.
 pub const PLANETARY_FIGURES: [&str; 3] = [
@@ -34,9 +36,13 @@ pub fn sharing_errors_um(set: &PlanetarySet) -> Vec<f64> {
     (0..=40).map(|i| top * i as f64 / 40.0).collect()
 }
 
+/// File name (without extension) of the set's dynamics figure (with `[dynamics]`).
+pub const DYNAMICS_FIGURE: &str = "fig_p4_dynamics";
+
 struct Data<'a> {
     set: &'a PlanetarySet,
     result: &'a SetResult,
+    dynamics: Option<&'a [SetSpeedResult]>,
     which: usize,
 }
 
@@ -66,19 +72,133 @@ impl Figure for Data<'_> {
         match self.which {
             0 => phasing(root, self.set, self.result),
             1 => net(root, self.result),
-            _ => sharing(root, self.set, self.result),
+            2 => sharing(root, self.set, self.result),
+            _ => dynamics(root, self.set, self.result, self.dynamics.unwrap_or(&[])),
         }
     }
 }
 
-/// Renders the three figures into `dir`; returns the file names.
-pub fn render_planetary(dir: &Path, set: &PlanetarySet, result: &SetResult) -> Result<Vec<String>> {
+/// Renders the three figures into `dir`, and the dynamics figure when `dynamics` holds
+/// speeds; returns the file names.
+pub fn render_planetary(
+    dir: &Path,
+    set: &PlanetarySet,
+    result: &SetResult,
+    dynamics: Option<&[SetSpeedResult]>,
+) -> Result<Vec<String>> {
     let mut files = Vec::new();
-    for (which, name) in PLANETARY_FIGURES.iter().enumerate() {
-        files.extend(save(dir, name, &Data { set, result, which })?);
+    let names = PLANETARY_FIGURES
+        .iter()
+        .chain(dynamics.map(|_| &DYNAMICS_FIGURE));
+    for (which, name) in names.enumerate() {
+        let data = Data {
+            set,
+            result,
+            dynamics,
+            which,
+        };
+        files.extend(save(dir, name, &data)?);
     }
     Ok(files)
 }
+
+/// (p4) The largest dynamic mesh force over the static one against the input speed, for the
+/// sun–planet and planet–ring meshes, with the speeds at which mesh orders 1 and 2 meet a
+/// natural frequency of the set (dashed: rotational modes, dotted: translational).
+fn dynamics<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    set: &PlanetarySet,
+    r: &SetResult,
+    speeds: &[SetSpeedResult],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let body = title(
+        root,
+        "(p4) Dynamic factor of the set's meshes against input speed",
+    )?;
+    let lo = speeds
+        .iter()
+        .map(|s| s.speed_rpm)
+        .fold(f64::INFINITY, f64::min);
+    let hi = speeds.iter().map(|s| s.speed_rpm).fold(0.0, f64::max);
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        (0.5 * lo, 1.5 * lo.max(1.0))
+    };
+    let n = set.planets();
+    let kind = |s: &SetSpeedResult, ring: bool| {
+        let m = if ring { &s.meshes[n..] } else { &s.meshes[..n] };
+        m.iter().map(|m| m.dynamic_factor).fold(0.0, f64::max)
+    };
+    let top = speeds.iter().map(|s| s.dynamic_factor).fold(1.0, f64::max);
+    let mut chart = axes(
+        &body,
+        (lo, hi),
+        (0.0, top * 1.1),
+        "input speed (rpm)",
+        "largest dynamic / static mesh force",
+        2,
+    )?;
+    let per_rev = set.mesh_cycles_per_input_revolution();
+    for m in r.modes.iter().filter(|m| m.frequency_hz > 1.0) {
+        for order in [1.0, 2.0] {
+            let rpm = m.frequency_hz / (order * per_rev) * 60.0;
+            if rpm < lo || rpm > hi || m.kind == ModeType::Planet {
+                continue;
+            }
+            let dash = if m.kind == ModeType::Rotational {
+                (pu(12), pu(8))
+            } else {
+                (pu(3), pu(6))
+            };
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(rpm, 0.0), (rpm, top * 1.1)],
+                    dash.0,
+                    dash.1,
+                    line_style(GRID_LINE, 2),
+                ))
+                .map_err(err)?;
+        }
+    }
+    for (k, (ring, label)) in [(false, "sun–planet meshes"), (true, "planet–ring meshes")]
+        .into_iter()
+        .enumerate()
+    {
+        let c = colour(k, 2);
+        chart
+            .draw_series(LineSeries::new(
+                speeds.iter().map(|s| (s.speed_rpm, kind(s, ring))),
+                line_style(c, 3),
+            ))
+            .map_err(err)?
+            .label(label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + px(30), y)], line_style(c, 3))
+            });
+        chart
+            .draw_series(
+                speeds
+                    .iter()
+                    .map(|s| Circle::new((s.speed_rpm, kind(s, ring)), px(5), c.filled())),
+            )
+            .map_err(err)?;
+    }
+    chart
+        .configure_series_labels()
+        .label_font((FAMILY, pf(26.0)))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+/// The mode marks of (p4).
+const GRID_LINE: RGBColor = RGBColor(120, 120, 120);
 
 fn phasing<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
