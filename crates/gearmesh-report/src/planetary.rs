@@ -470,10 +470,12 @@ pub fn summary_text(set: &PlanetarySet, opts: &RunOptions, outcome: &PlanetaryOu
             .max_by(|a, b| a.dynamic_factor.total_cmp(&b.dynamic_factor))
         {
             t.push_str(&format!(
-                "  dynamics: {} speeds, largest dynamic factor {:.4} at {} rpm (planetary_dynamics.csv, fig_p4_dynamics)\n",
+                "  dynamics: {} speeds, largest dynamic factor {:.4} at {} rpm; K_γ of the dynamic model (compliant pins and bearings) {:.4} static, {:.4} dynamic at most (planetary_dynamics.csv, fig_p4_dynamics)\n",
                 speeds.len(),
                 top.dynamic_factor,
-                crate::export::num(top.speed_rpm)
+                crate::export::num(top.speed_rpm),
+                top.static_load_sharing_factor,
+                speeds.iter().map(|s| s.load_sharing_factor).fold(0.0, f64::max)
             ));
         }
     }
@@ -540,6 +542,28 @@ pub fn check_text(set: &PlanetarySet) -> String {
     t.push_str(&mesh_line(set.sun_planet()));
     t.push_str("== planet–ring mesh\n");
     t.push_str(&mesh_line(set.planet_ring()));
+    if let Some(d) = set.dynamics() {
+        let per_rev = set.mesh_cycles_per_input_revolution();
+        let (lo, hi) = d
+            .speeds_rpm
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), &s| (a.min(s), b.max(s)));
+        t.push_str(&format!(
+            "== dynamics (docs/model.md §26.6): {} speed(s) {}–{} rpm of the input member, mesh frequency {:.4}–{:.4} Hz; damping ζ = {} (meshes), {} (supports); backlash {} µm; {} start\n",
+            d.speeds_rpm.len(),
+            crate::export::num(lo),
+            crate::export::num(hi),
+            lo * per_rev / 60.0,
+            hi * per_rev / 60.0,
+            crate::export::num(d.damping_ratio),
+            crate::export::num(d.bearing_damping_ratio),
+            gearmesh::problems::shown(d.backlash * 1e6),
+            match d.start {
+                gearmesh::dynamics::Start::Static => "static",
+                gearmesh::dynamics::Start::Continuation => "continuation",
+            }
+        ));
+    }
     t
 }
 
