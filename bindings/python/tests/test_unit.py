@@ -110,14 +110,14 @@ def test_import_rexs_gives_the_planetary_sets(tmp_path):
     # 0/117/240°, the carrier fixed, 400 N·m on the ring, i.e. 400·24/96 = 100 N·m on the sun.
     path = REPO / "crates" / "gearmesh-rexs" / "tests" / "data" / "planetary_24_36_96_1.5.rexs"
     imp = gearmesh.import_rexs(path)
-    assert imp["stages"] == [] and imp["unit"] is None
-    (s,) = imp["planetary"]
+    assert imp.stages == [] and imp.unit is None
+    (s,) = imp.planetary
     p = s["planetary"]
-    assert (s["planetary"]["sun"]["teeth"], p["planet"]["teeth"], p["ring"]["teeth"]) == (24, 36, 96)
+    assert (p["sun"]["teeth"], p["planet"]["teeth"], p["ring"]["teeth"]) == (24, 36, 96)
     assert p["fixed"] == "carrier"
     assert p["planet_angles_deg"] == pytest.approx([0.0, 117.0, 240.0])
     assert s["load"]["torque_nm"] == pytest.approx(100.0, rel=1e-9)
     # The same set as the CLI's import writes: it runs.
     r = gearmesh.planetary(s)
     assert r.summary["planetary"]["planets"] == 3
-    assert all(isinstance(w, str) for w in imp["warnings"])
+    assert any("planetary set 1" in w for w in imp.warnings)

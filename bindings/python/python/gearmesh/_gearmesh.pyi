@@ -203,7 +203,8 @@ def dynamics(
 
 
 def import_rexs(path: Any) -> Dict[str, Any]:
-    """The stages of a REXS file: {"stages": [config, ...], "warnings": [...], "unit": config or None}."""
+    """The stages of a REXS file: {"stages": [config, ...], "planetary": [set config, ...],
+    "warnings": [...], "unit": config or None}."""
     ...
 
 def _planetary(config: Any = None) -> Dict[str, Any]: ...

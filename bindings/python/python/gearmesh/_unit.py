@@ -17,21 +17,25 @@ from ._gearmesh import import_rexs as _import_rexs
 
 class RexsImport(NamedTuple):
     """What :func:`import_rexs` read: ``stages`` (one config per cylindrical stage, input
-    first), ``warnings`` (defaults used, placeholders refused, components skipped) and ``unit``
+    first), ``warnings`` (defaults used, placeholders refused, components skipped), ``unit``
     (the stages inline as one unit config for :func:`run_unit`, without their load-spectrum
-    studies; None when the stages do not form one chain)."""
+    studies; None when the stages do not form one chain or there are none) and ``planetary``
+    (one set config per planetary stage, as :func:`gearmesh.planetary` takes it)."""
 
     stages: List[Dict[str, Any]]
     warnings: List[str]
     unit: Optional[Dict[str, Any]]
+    planetary: List[Dict[str, Any]] = []
 
 
 def import_rexs(path: Any) -> RexsImport:
-    """Imports the cylindrical stages of a REXS file (``.rexs`` XML or ``.rexsj`` JSON) as
-    ``gearmesh import`` does; every stage is validated by the engine (``ValueError`` with every
-    problem otherwise)."""
+    """Imports the cylindrical and planetary stages of a REXS file (``.rexs`` XML or ``.rexsj``
+    JSON) as ``gearmesh import`` does; every stage and set is validated by the engine
+    (``ValueError`` with every problem otherwise)."""
     raw = _import_rexs(path)
-    return RexsImport(list(raw["stages"]), list(raw["warnings"]), raw["unit"])
+    return RexsImport(
+        list(raw["stages"]), list(raw["warnings"]), raw["unit"], list(raw["planetary"])
+    )
 
 
 class UnitResult:
