@@ -362,3 +362,33 @@ fn a_sets_dynamics_table_is_checked_whole() {
     .unwrap_err();
     assert!(e.problems[0].message.contains("planetary.input_speed_rpm"));
 }
+
+#[test]
+fn the_response_converges_with_the_time_step() {
+    // The example at 3000 rpm (the real time-varying meshes, the pin error) from the default
+    // 441 steps per mesh cycle (32 per period of the 13.2 kHz top mode) to 5760. The ring's
+    // torque line at mesh order 1 converges with Newmark's second order (each halving of the
+    // step cuts the change ≥ 3×; measured 3.8–4.0×). The dynamic factor is a sampled maximum:
+    // it converges once the force peaks are resolved (2880 → 5760: < 1e-4) and is within 1 %
+    // of that at the default step (measured −0.54 %; docs/model.md §26.6).
+    let run = |steps: Option<usize>| {
+        let extra = steps.map_or(String::new(), |n| format!("\nsteps_per_mesh_cycle = {n}"));
+        let set = with_dynamics(&example(), &format!("speed_rpm = 3000.0{extra}"));
+        let r = set.solve().unwrap();
+        let cfg = set.dynamics().unwrap();
+        let s = set.dynamic_model(&r, cfg).unwrap().sweep(cfg).unwrap().remove(0);
+        assert!(s.steady);
+        (s.dynamic_factor, channel(&s, "ring", "torque")[0], s.steps_per_mesh_cycle)
+    };
+    let default = run(None);
+    assert_eq!(default.2, 441);
+    let runs: Vec<_> = [720, 1440, 2880, 5760].map(|n| run(Some(n))).into();
+    for w in runs.windows(3) {
+        let (d1, d2) = ((w[1].1 - w[0].1).abs(), (w[2].1 - w[1].1).abs());
+        assert!(d1 >= 3.0 * d2, "ring torque: changes {d1} then {d2}");
+    }
+    let finest = runs[3];
+    assert!((runs[2].0 / finest.0 - 1.0).abs() < 1e-4, "{runs:?}");
+    assert!((default.0 / finest.0 - 1.0).abs() < 1e-2, "{default:?} {finest:?}");
+    assert!((default.1 / finest.1 - 1.0).abs() < 1e-3, "{default:?} {finest:?}");
+}
