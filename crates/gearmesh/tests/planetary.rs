@@ -13,16 +13,14 @@ use gearmesh::planetary::phasing::{ring_phase, sun_phase, sun_ring_pitch_phase};
 use gearmesh::planetary::PlanetarySet;
 use gearmesh::Analysis;
 
+mod common;
+
 fn example() -> String {
-    std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/planetary.toml"
-    ))
-    .unwrap()
+    common::planetary_example()
 }
 
 fn parse(text: &str) -> PlanetarySet {
-    PlanetarySet::parse(text).unwrap_or_else(|e| panic!("{e}"))
+    common::parse_set(text)
 }
 
 fn problems(text: &str) -> Vec<(String, String)> {

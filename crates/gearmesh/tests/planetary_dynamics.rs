@@ -11,16 +11,14 @@ use gearmesh::planetary::dynamics::{SetDynamicsConfig, SetModel, SetSpeedResult}
 use gearmesh::planetary::modes::{LumpedSet, ModeType};
 use gearmesh::planetary::{MeshKind, PlanetarySet, SetResult};
 
+mod common;
+
 fn example() -> String {
-    std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/planetary.toml"
-    ))
-    .unwrap()
+    common::planetary_example()
 }
 
 fn parse(text: &str) -> PlanetarySet {
-    PlanetarySet::parse(text).unwrap_or_else(|e| panic!("{e}"))
+    common::parse_set(text)
 }
 
 fn with_dynamics(text: &str, table: &str) -> PlanetarySet {
@@ -376,9 +374,18 @@ fn the_response_converges_with_the_time_step() {
         let set = with_dynamics(&example(), &format!("speed_rpm = 3000.0{extra}"));
         let r = set.solve().unwrap();
         let cfg = set.dynamics().unwrap();
-        let s = set.dynamic_model(&r, cfg).unwrap().sweep(cfg).unwrap().remove(0);
+        let s = set
+            .dynamic_model(&r, cfg)
+            .unwrap()
+            .sweep(cfg)
+            .unwrap()
+            .remove(0);
         assert!(s.steady);
-        (s.dynamic_factor, channel(&s, "ring", "torque")[0], s.steps_per_mesh_cycle)
+        (
+            s.dynamic_factor,
+            channel(&s, "ring", "torque")[0],
+            s.steps_per_mesh_cycle,
+        )
     };
     let default = run(None);
     assert_eq!(default.2, 441);
@@ -389,6 +396,12 @@ fn the_response_converges_with_the_time_step() {
     }
     let finest = runs[3];
     assert!((runs[2].0 / finest.0 - 1.0).abs() < 1e-4, "{runs:?}");
-    assert!((default.0 / finest.0 - 1.0).abs() < 1e-2, "{default:?} {finest:?}");
-    assert!((default.1 / finest.1 - 1.0).abs() < 1e-3, "{default:?} {finest:?}");
+    assert!(
+        (default.0 / finest.0 - 1.0).abs() < 1e-2,
+        "{default:?} {finest:?}"
+    );
+    assert!(
+        (default.1 / finest.1 - 1.0).abs() < 1e-3,
+        "{default:?} {finest:?}"
+    );
 }

@@ -12,7 +12,7 @@ use gearmesh::planetary::{MeshKind, MeshResult, PlanetarySet, SetResult};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{axes, colour, err, line_style, pf, pu, px, save, Figure, FAMILY};
+use super::{axes, colour, err, line_style, pf, pu, px, save, Chart, Figure, FAMILY};
 
 /// File names (without extension) of the set's figures.
 pub const PLANETARY_FIGURES: [&str; 3] = [
@@ -169,16 +169,11 @@ where
         .enumerate()
     {
         let c = colour(k, 2);
-        chart
-            .draw_series(LineSeries::new(
-                speeds.iter().map(|s| (s.speed_rpm, kind(s, ring))),
-                line_style(c, 3),
-            ))
-            .map_err(err)?
-            .label(label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + px(30), y)], line_style(c, 3))
-            });
+        let points = speeds
+            .iter()
+            .map(|s| (s.speed_rpm, kind(s, ring)))
+            .collect();
+        labelled_line(&mut chart, points, c, label.into())?;
         chart
             .draw_series(
                 speeds
@@ -187,9 +182,35 @@ where
             )
             .map_err(err)?;
     }
+    legend(&mut chart, 26.0)
+}
+
+/// A line of width 3 in colour `c`, named `label` in the legend.
+fn labelled_line<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    points: Vec<(f64, f64)>,
+    c: RGBColor,
+    label: String,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .draw_series(LineSeries::new(points, line_style(c, 3)))
+        .map_err(err)?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + px(30), y)], line_style(c, 3)));
+    Ok(())
+}
+
+/// The legend box of the set's figures, its labels at `size` points.
+fn legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>, size: f64) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
     chart
         .configure_series_labels()
-        .label_font((FAMILY, pf(26.0)))
+        .label_font((FAMILY, pf(size)))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
@@ -261,13 +282,7 @@ where
                     PathElement::new(vec![(x, y), (x + px(30), y)], line_style(c, 3))
                 });
         }
-        chart
-            .configure_series_labels()
-            .label_font((FAMILY, pf(24.0)))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
+        legend(&mut chart, 24.0)?;
     }
     Ok(())
 }
@@ -357,24 +372,8 @@ where
         2,
     )?;
     for (k, label) in [(0usize, "fixed sun"), (1, "floating sun")] {
-        let c = colour(k, 2);
-        chart
-            .draw_series(LineSeries::new(
-                e.iter().zip(&curve).map(|(x, f)| (*x, f[k])),
-                line_style(c, 3),
-            ))
-            .map_err(err)?
-            .label(label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + px(30), y)], line_style(c, 3))
-            });
+        let points = e.iter().zip(&curve).map(|(x, f)| (*x, f[k])).collect();
+        labelled_line(&mut chart, points, colour(k, 2), label.into())?;
     }
-    chart
-        .configure_series_labels()
-        .label_font((FAMILY, pf(26.0)))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
-    Ok(())
+    legend(&mut chart, 26.0)
 }

@@ -8,3 +8,18 @@
 pub const TABLE1: &str = "[pair]\nmodule_mm = 1.0\nface_width_mm = 20.0\n\
                           [pinion]\nteeth = 40\nbore_radius_mm = 6.0\n\
                           [gear]\nteeth = 40\nbore_radius_mm = 6.0\n";
+
+/// `examples/planetary.toml` (24/36/96, three planets, ring fixed, 300 N·m on the sun, planet 1's
+/// pin 15 µm ahead, 180 positions per cycle): the set the planetary tests start from.
+pub fn planetary_example() -> String {
+    std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/planetary.toml"
+    ))
+    .unwrap()
+}
+
+/// A set file parsed, its problems shown on failure.
+pub fn parse_set(text: &str) -> gearmesh::planetary::PlanetarySet {
+    gearmesh::planetary::PlanetarySet::parse(text).unwrap_or_else(|e| panic!("{e}"))
+}
