@@ -17,8 +17,8 @@ use crate::table::{Chunk, Column, Columns, Rows};
 use crate::Failure;
 
 /// Most time steps a set's dynamics may take (counted at the least, [`gearmesh::planetary::dynamics::SetModel::least_steps`]):
-/// 5·10⁸, about half an hour of one core at the measured ≈ 3 µs per step of a three-planet set
-/// (BENCHMARKS.md).
+/// 5·10⁸, about a quarter of an hour of one core at the measured ≈ 1.8 µs per step of a
+/// three-planet set (BENCHMARKS.md; more planets cost more per step).
 pub const MAX_SET_STEPS: f64 = 5e8;
 
 /// Runs the set's `[dynamics]`, if it has one: refused before any step when it would take more

@@ -38,7 +38,7 @@ use crate::dynamics::{
     ContactState, DynamicsError, Start, MAX_STEPS_PER_PERIOD, MAX_SUBHARMONIC,
     STEPS_PER_NATURAL_PERIOD,
 };
-use crate::numerics::dense::solve_flat;
+use crate::numerics::dense::{solve_flat, Lu};
 use crate::numerics::eigen::symmetric_eigen;
 use crate::problems::InputProblem;
 
@@ -448,6 +448,89 @@ impl SetModel {
         }
     }
 
+    /// The [`Woodbury`] split of the Newmark matrix at step `h` (None if A0 is singular).
+    fn woodbury(&self, h: f64) -> Option<Woodbury> {
+        let (n, m) = (self.dof, self.meshes.len());
+        let mut a0: Vec<f64> = (0..n * n)
+            .map(|x| 0.5 * h * self.c_support[x] + 0.25 * h * h * self.k_support[x])
+            .collect();
+        for i in 0..n {
+            a0[i * n + i] += self.mass[i];
+        }
+        let lu = Lu::new(a0, n)?;
+        let mut z = vec![0.0; m * n];
+        for (i, s) in self.meshes.iter().enumerate() {
+            let col = &mut z[i * n..(i + 1) * n];
+            for &(j, bj) in &s.b {
+                col[j] += bj;
+            }
+            lu.solve(col);
+        }
+        let g = (0..m * m)
+            .map(|x| self.meshes[x / m].dot(&z[(x % m) * n..(x % m + 1) * n]))
+            .collect();
+        Some(Woodbury { h, lu, z, g })
+    }
+
+    /// [`Self::newmark`] through the [`Woodbury`] split of its step.
+    #[allow(clippy::too_many_arguments)]
+    fn newmark_split(
+        &self,
+        wb: &Woodbury,
+        s: &SetState,
+        contact: &[ContactState],
+        tau1: f64,
+        h: f64,
+        fm: f64,
+    ) -> SetState {
+        let (n, m) = (self.dof, self.meshes.len());
+        let vp: Vec<f64> = (0..n).map(|i| s.v[i] + 0.5 * h * s.a[i]).collect();
+        let qp: Vec<f64> = (0..n)
+            .map(|i| s.q[i] + h * s.v[i] + 0.25 * h * h * s.a[i])
+            .collect();
+        // r = f − C vp − K qp, the meshes' terms from their vectors.
+        let mut r = self.load.clone();
+        for (i, ri) in r.iter_mut().enumerate() {
+            let row = i * n..(i + 1) * n;
+            let (kr, cr) = (&self.k_support[row.clone()], &self.c_support[row]);
+            *ri -= (0..n).map(|j| cr[j] * vp[j] + kr[j] * qp[j]).sum::<f64>();
+        }
+        let mut d = vec![0.0; m];
+        for (i, (sp, &state)) in self.meshes.iter().zip(contact).enumerate() {
+            let shift = match state {
+                ContactState::Drive => 0.0,
+                ContactState::Back => self.backlash,
+                ContactState::Separated => continue,
+            };
+            let (k, e, de) = sp.at(tau1);
+            let g = k * (e - shift - sp.dot(&qp)) + sp.c * (de * fm - sp.dot(&vp));
+            for &(j, bj) in &sp.b {
+                r[j] += bj * g;
+            }
+            d[i] = 0.5 * h * sp.c + 0.25 * h * h * k;
+        }
+        wb.lu.solve(&mut r);
+        let mut mat = vec![0.0; m * m];
+        let mut x: Vec<f64> = (0..m).map(|i| d[i] * self.meshes[i].dot(&r)).collect();
+        for i in 0..m {
+            for j in 0..m {
+                mat[i * m + j] = d[i] * wb.g[i * m + j] + f64::from(u8::from(i == j));
+            }
+        }
+        solve_flat(&mut mat, &mut x, m);
+        for (j, &xj) in x.iter().enumerate().filter(|(_, v)| **v != 0.0) {
+            for (rk, zk) in r.iter_mut().zip(&wb.z[j * n..(j + 1) * n]) {
+                *rk -= zk * xj;
+            }
+        }
+        SetState {
+            q: (0..n).map(|i| qp[i] + 0.25 * h * h * r[i]).collect(),
+            v: (0..n).map(|i| vp[i] + 0.5 * h * r[i]).collect(),
+            a: r,
+            contact: contact.to_vec(),
+        }
+    }
+
     /// One Newmark average-acceleration step of length h to τ1, the contact states held:
     /// [M + h/2 C + h²/4 K] a1 = f1 − C (v0 + h/2 a0) − K (q0 + h v0 + h²/4 a0).
     fn newmark(
@@ -459,6 +542,9 @@ impl SetModel {
         h: f64,
         fm: f64,
     ) -> SetState {
+        if let Some(wb) = w.woodbury.as_ref().filter(|wb| wb.h == h) {
+            return self.newmark_split(wb, s, contact, tau1, h, fm);
+        }
         let n = self.dof;
         self.system(w, tau1, fm, contact);
         let vp: Vec<f64> = (0..n).map(|i| s.v[i] + 0.5 * h * s.a[i]).collect();
@@ -624,6 +710,7 @@ impl SetModel {
         };
         let mut state = initial.unwrap_or_else(|| self.static_state());
         let mut w = Work::new(self.dof);
+        w.woodbury = self.woodbury(run.h);
         let cap = cycles(
             cfg.max_settling_revolutions,
             self.mesh_cycles_per_revolution,
@@ -740,12 +827,13 @@ fn mesh_springs(r: &SetResult, ratio: f64) -> Result<Vec<MeshSpring>, DynamicsEr
         .collect()
 }
 
-/// Scratch matrices of one integration.
+/// Scratch matrices of one integration, and the factored supports' Newmark matrix of its step.
 struct Work {
     k: Vec<f64>,
     c: Vec<f64>,
     a: Vec<f64>,
     f: Vec<f64>,
+    woodbury: Option<Woodbury>,
 }
 
 impl Work {
@@ -755,8 +843,24 @@ impl Work {
             c: vec![0.0; n * n],
             a: vec![0.0; n * n],
             f: vec![0.0; n],
+            woodbury: None,
         }
     }
+}
+
+/// The Newmark matrix of one step h split as A = A0 + B D Bᵀ: A0 = M + h/2 C_s + h²/4 K_s of
+/// the supports (constant, factored once per speed), B the mesh vectors as columns and
+/// D = diag(σ_i (h/2 c_i + h²/4 k_i(τ))) the meshes' share (changing every step). Solved by the
+/// Woodbury identity, A⁻¹r = y − Z (I + D G)⁻¹ D Bᵀy with y = A0⁻¹r, Z = A0⁻¹B, G = BᵀZ (Golub &
+/// Van Loan, Matrix Computations, §2.1.4): O(n² + n·m + m³) per step for m meshes instead of
+/// assembling and factoring the n × n matrix.
+struct Woodbury {
+    h: f64,
+    lu: Lu,
+    /// Row i: z_i = A0⁻¹ b_i.
+    z: Vec<f64>,
+    /// G_ij = b_iᵀ z_j.
+    g: Vec<f64>,
 }
 
 /// One speed's stepping over mesh cycles.
@@ -1034,4 +1138,38 @@ pub fn config(
         steady_tolerance: spec.steady_tolerance,
         start: spec.start,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_woodbury_step_is_the_assembled_one() {
+        // One step from a perturbed static state with two meshes apart: the split solve of
+        // A = A0 + B D Bᵀ against the assembled n × n solve (rounding, 1e-10 relative).
+        let text = include_str!("../../../../examples/planetary.toml").to_string()
+            + "\n[dynamics]\nspeed_rpm = 3000.0\n";
+        let set = PlanetarySet::parse(&text).unwrap();
+        let r = set.solve().unwrap();
+        let cfg = set.dynamics().unwrap();
+        let model = set.dynamic_model(&r, cfg).unwrap();
+        let mut s = model.static_state();
+        for (i, (q, v)) in s.q.iter_mut().zip(s.v.iter_mut()).enumerate() {
+            *q *= 1.0 + 0.01 * (i as f64).sin();
+            *v = 1e-4 * (i as f64).cos();
+        }
+        s.contact[1] = ContactState::Separated;
+        s.contact[4] = ContactState::Back;
+        let fm = model.mesh_frequency_hz(3000.0);
+        let h = 1.0 / (fm * 441.0);
+        let mut w = Work::new(model.dof);
+        let dense = model.newmark(&mut w, &s, &s.contact, 0.3, h, fm);
+        w.woodbury = model.woodbury(h);
+        let split = model.newmark(&mut w, &s, &s.contact, 0.3, h, fm);
+        let scale = dense.a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        for (a, b) in dense.a.iter().zip(&split.a) {
+            assert!((a - b).abs() < 1e-10 * scale, "{a} vs {b}");
+        }
+    }
 }
