@@ -5,6 +5,7 @@ use crate::deviations::PreparedDeviations;
 use crate::faults::{Faults, PreparedFaults};
 use crate::geometry::extended::{approaching_corner, involute_start_roll, leaving_corner};
 use crate::geometry::{GearPair, Side};
+use crate::numerics::chains::ChainCoupling;
 use crate::numerics::chebyshev::VectorChebyshev;
 use crate::numerics::quadrature::{AdaptiveGaussKronrod, GradedGaussLegendre};
 use crate::solver::{
@@ -680,6 +681,7 @@ impl PreparedPair {
             compliance: ContactVec::with_capacity(s.len() + 2),
             laws: ContactVec::with_capacity(s.len() + 2),
             coupling: SmallVec::new(),
+            structure: None,
         };
         let extended = self.settings.extended_contact;
         // The slot of a contact (0 = the pair that entered last) is kept in `mesh_index` until
@@ -998,6 +1000,9 @@ pub struct MeshGeometry {
     pub laws: ContactVec<Law>,
     /// Coupling C_ij (m/N), row-major n × n.
     pub coupling: SmallVec<[f64; 36]>,
+    /// The same coupling in its chain structure, for a sliced face with coupled slices
+    /// (docs/model.md §22.4, [`ChainCoupling`]); None otherwise.
+    pub structure: Option<ChainCoupling>,
 }
 
 impl MeshGeometry {

@@ -16,6 +16,7 @@
 
 use smallvec::SmallVec;
 
+use crate::numerics::chains::{ChainCoupling, ChainFactors};
 use crate::numerics::dense::{dot_from, solve_flat, BorderedBlocks, Lu};
 use crate::stiffness::hertz::ContactLaw;
 
@@ -150,6 +151,12 @@ pub struct Problem<'a, L: ContactLaw> {
     pub laws: &'a [L],
     /// Transmitted force F (N), > 0.
     pub force: f64,
+    /// The chain structure of `coupling` when the contacts are the slices of a sliced face with
+    /// coupled slices (docs/model.md §22.4): C F, the gaps and the chord matrix then go through
+    /// it in O(n) ([`ChainCoupling`]) instead of the dense rows; `coupling` must hold the same
+    /// C (it serves the fallbacks: the exact Jacobian, the whole chord matrix) and
+    /// `compliance` its diagonal.
+    pub structure: Option<&'a ChainCoupling>,
 }
 
 /// Why the solver could not return an answer.
@@ -208,7 +215,7 @@ struct Equalities {
     residual: f64,
 }
 
-impl<L: ContactLaw> Problem<'_, L> {
+impl<'a, L: ContactLaw> Problem<'a, L> {
     /// Number of contacts.
     pub fn len(&self) -> usize {
         self.compliance.len()
@@ -260,11 +267,18 @@ impl<L: ContactLaw> Problem<'_, L> {
             if !(d.is_finite() && d > 0.0) {
                 return Err(SolveError::Invalid("contact law"));
             }
-            for j in 0..n {
-                if i != j && !self.c(i, j).is_finite() {
-                    return Err(SolveError::Invalid("coupling compliance not finite"));
+            if self.structure.is_none() {
+                for j in 0..n {
+                    if i != j && !self.c(i, j).is_finite() {
+                        return Err(SolveError::Invalid("coupling compliance not finite"));
+                    }
                 }
             }
+        }
+        if self.structure.is_some_and(|c| !c.is_valid_for(n)) {
+            return Err(SolveError::Invalid(
+                "coupling structure not finite or not of these contacts",
+            ));
         }
         Ok(())
     }
@@ -490,7 +504,7 @@ impl<L: ContactLaw> Problem<'_, L> {
     /// The tangent start of [`Jacobian::Frozen`]: Newton's step in the forces from the shares
     /// of `guess`, (C + E₀) F − δ = −e − δ_h(F₀) + E₀ F₀ with E₀ = dδ_h/dF(F₀) (the secant start
     /// for a linear law), with the block lower-triangular chord matrix, and its factors.
-    fn tangent_guess(&self, idx: &[usize], guess: &[f64]) -> Option<(ContactVec<f64>, Chord)> {
+    fn tangent_guess(&self, idx: &[usize], guess: &[f64]) -> Option<(ContactVec<f64>, Chord<'a>)> {
         let (chord, mut b) = self.chord(idx, guess, true)?;
         chord.solve(&mut b);
         Some((b, chord))
@@ -504,7 +518,7 @@ impl<L: ContactLaw> Problem<'_, L> {
         idx: &[usize],
         forces: &[f64],
         blocked: bool,
-    ) -> Option<(Chord, ContactVec<f64>)> {
+    ) -> Option<(Chord<'a>, ContactVec<f64>)> {
         let m = idx.len();
         let tangent = |i: usize, share: f64| {
             let e = self.laws[i].slope(share);
@@ -513,6 +527,32 @@ impl<L: ContactLaw> Problem<'_, L> {
                 -self.deviation[i] - self.laws[i].deflection(share) + e * share,
             )
         };
+        if let (Some(c), true) = (self.structure, blocked) {
+            // The chain structure: E and the right-hand side on every contact (0 off the set).
+            let n = self.len();
+            let mut active: SmallVec<[bool; 64]> = smallvec::smallvec![false; n];
+            let mut all: SmallVec<[f64; 64]> = smallvec::smallvec![1.0; n];
+            let (mut slopes, mut b): (ContactVec<f64>, ContactVec<f64>) = (
+                ContactVec::with_capacity(m),
+                ContactVec::with_capacity(m + 1),
+            );
+            for &i in idx {
+                let (e, rhs) = tangent(i, forces[i].max(self.force / m as f64 * 1e-2));
+                active[i] = true;
+                all[i] = e;
+                slopes.push(e);
+                b.push(rhs);
+            }
+            b.push(self.force);
+            let factors = c.factor(&active, &all)?;
+            return Some((
+                Chord {
+                    factors: Factors::Chains(factors, idx.iter().copied().collect()),
+                    slopes,
+                },
+                b,
+            ));
+        }
         let runs = if blocked {
             self.coupled_runs(idx)
         } else {
@@ -575,7 +615,7 @@ impl<L: ContactLaw> Problem<'_, L> {
 
     /// The chord matrix (`blocked` or whole) at the forces `f` of the active set `idx` (`f[k]`
     /// on contact idx[k]).
-    fn chord_at(&self, idx: &[usize], f: &[f64], blocked: bool) -> Option<Chord> {
+    fn chord_at(&self, idx: &[usize], f: &[f64], blocked: bool) -> Option<Chord<'a>> {
         let mut all: SmallVec<[f64; 64]> = smallvec::smallvec![0.0; self.len()];
         for (k, &i) in idx.iter().enumerate() {
             all[i] = f[k];
@@ -599,11 +639,21 @@ impl<L: ContactLaw> Problem<'_, L> {
         let (mut max, mut squares) = (0.0_f64, 0.0);
         let mut total = 0.0;
         let dscale = scale + z[m].abs();
+        // With the chain structure, C F on every contact in O(n) (the diagonal included).
+        let mut moved: SmallVec<[f64; 64]> = SmallVec::new();
+        if let Some(c) = self.structure {
+            moved.resize(n, 0.0);
+            c.apply(&all, &mut moved);
+        }
         for (k, &i) in idx.iter().enumerate() {
-            let row = &self.coupling[i * n..i * n + n];
-            let v = self.compliance[i] * f[k] + z[k] + self.deviation[i] - z[m];
-            let v = dot_from(v, &row[..i], &all[..i]);
-            let v = dot_from(v, &row[i + 1..], &all[i + 1..]);
+            let v = if self.structure.is_some() {
+                moved[i] + z[k] + self.deviation[i] - z[m]
+            } else {
+                let row = &self.coupling[i * n..i * n + n];
+                let v = self.compliance[i] * f[k] + z[k] + self.deviation[i] - z[m];
+                let v = dot_from(v, &row[..i], &all[..i]);
+                dot_from(v, &row[i + 1..], &all[i + 1..])
+            };
             r[k] = v;
             max = max.max(v.abs() / dscale);
             squares += (v / dscale).powi(2);
@@ -715,9 +765,29 @@ impl<L: ContactLaw> Problem<'_, L> {
             Jacobian::Exact => options.tolerance,
             Jacobian::Frozen => options.tolerance * CHORD_MARGIN,
         };
+        // The chord on the chain structure is accelerated (Anderson): its block Gauss–Seidel
+        // matrix leaves out the earlier pairs' coupling from the later ones, a linear rate of
+        // ≈ 10 per step that the acceleration turns into GMRES's.
+        let mut anderson = Anderson::default();
+        let mut plain = None;
         while at.max > target && iterations < options.max_newton_iterations {
             iterations += 1;
             let step = match &chord {
+                Some(
+                    c @ Chord {
+                        factors: Factors::Chains(..),
+                        ..
+                    },
+                ) => {
+                    let step = c.step(&at.r);
+                    match anderson.step(&z, &step) {
+                        Some(fast) => {
+                            plain = Some(step);
+                            fast
+                        }
+                        None => step,
+                    }
+                }
                 Some(c) => c.step(&at.r),
                 None => match self.newton_step(&idx, &at) {
                     Some(step) => step,
@@ -733,7 +803,13 @@ impl<L: ContactLaw> Problem<'_, L> {
                 },
             };
             let before = at.max;
-            let accepted = match self.line_search(&idx, &z, &at, &step, scale, options, target) {
+            let mut next = self.line_search(&idx, &z, &at, &step, scale, options, target);
+            if let (None, Some(step)) = (&next, plain.take()) {
+                // The accelerated step failed: the chord's own, and a fresh history.
+                anderson = Anderson::default();
+                next = self.line_search(&idx, &z, &at, &step, scale, options, target);
+            }
+            let accepted = match next {
                 Some(next) => {
                     (z, at) = next;
                     true
@@ -752,6 +828,7 @@ impl<L: ContactLaw> Problem<'_, L> {
                 };
             if chord.is_some() && (!accepted || slow) {
                 refactored += 1;
+                anderson = Anderson::default();
                 chord = (refactored <= 2)
                     .then(|| self.chord_at(&idx, &at.f, refactored == 1))
                     .flatten();
@@ -782,9 +859,18 @@ impl<L: ContactLaw> Problem<'_, L> {
     ) -> Option<(usize, f64)> {
         let scale = scale + eq.lste.abs();
         let mut worst: Option<(usize, f64)> = None;
+        // With the chain structure, C F once for every gap (an open contact carries nothing, so
+        // the diagonal adds nothing).
+        let mut moved: SmallVec<[f64; 64]> = SmallVec::new();
+        if let Some(c) = self.structure {
+            moved.resize(self.len(), 0.0);
+            c.apply(&eq.forces, &mut moved);
+        }
         for i in 0..self.len() {
             let v = if set[i] {
                 -eq.forces[i] / self.force
+            } else if self.structure.is_some() {
+                (eq.lste - (self.deviation[i] + moved[i])) / scale
             } else {
                 let mut gap = self.deviation[i];
                 for j in 0..self.len() {
@@ -1004,24 +1090,39 @@ struct Residuals {
 }
 
 /// The factored bordered matrix of [`Jacobian::Frozen`] and its E₀ = dδ_h/dF at the start.
-struct Chord {
-    factors: Factors,
+struct Chord<'c> {
+    factors: Factors<'c>,
     slopes: ContactVec<f64>,
 }
 
 /// The factors of a chord matrix: the whole bordered matrix, or its block lower triangle (the
 /// blocks the runs of strongly coupled contacts, [`Problem::coupled_runs`]) with the border.
-enum Factors {
+enum Factors<'c> {
     Whole(Lu),
     Blocks(BorderedBlocks),
+    /// The chain structure's factors over every contact, and the active contacts.
+    Chains(ChainFactors<'c>, ContactVec<usize>),
 }
 
-impl Chord {
+impl Chord<'_> {
     /// Solves the chord matrix's system in place.
     fn solve(&self, b: &mut [f64]) {
         match &self.factors {
             Factors::Whole(lu) => lu.solve(b),
             Factors::Blocks(blocks) => blocks.solve(b),
+            Factors::Chains(factors, idx) => {
+                let n = factors.len();
+                let mut all: SmallVec<[f64; 64]> = smallvec::smallvec![0.0; n + 1];
+                for (k, &i) in idx.iter().enumerate() {
+                    all[i] = b[k];
+                }
+                all[n] = b[idx.len()];
+                factors.solve(&mut all);
+                for (k, &i) in idx.iter().enumerate() {
+                    b[k] = all[i];
+                }
+                b[idx.len()] = all[n];
+            }
         }
     }
 
@@ -1033,6 +1134,83 @@ impl Chord {
             *yk *= e;
         }
         y
+    }
+}
+
+/// Depth of the Anderson acceleration of the chord: the last this many differences.
+const ANDERSON_DEPTH: usize = 5;
+
+/// Anderson acceleration (type II) of the fixed-point iteration z ← z + f(z), f the chord step
+/// (D. G. Anderson, J. ACM 12 (1965) 547–560; H. F. Walker & P. Ni, SIAM J. Numer. Anal. 49
+/// (2011) 1715–1735): with the differences ΔZ, ΔF of the last [`ANDERSON_DEPTH`] iterates and
+/// their steps, γ = argmin ‖f_k − ΔF γ‖₂ and the step f_k − (ΔZ + ΔF) γ. On a linear problem it
+/// is GMRES preconditioned by the chord matrix (Walker & Ni, Theorem 2.2).
+#[derive(Default)]
+struct Anderson {
+    /// z_{k−1} and f_{k−1}.
+    last: Option<(ContactVec<f64>, ContactVec<f64>)>,
+    /// Columns z_k − z_{k−1} and f_k − f_{k−1}, oldest first.
+    dz: Vec<ContactVec<f64>>,
+    df: Vec<ContactVec<f64>>,
+}
+
+impl Anderson {
+    /// Records the iterate z and its step f; the accelerated step, None without history or
+    /// with a (numerically) rank-deficient ΔF.
+    fn step(&mut self, z: &[f64], f: &[f64]) -> Option<ContactVec<f64>> {
+        if let Some((z0, f0)) = self.last.take() {
+            if self.df.len() == ANDERSON_DEPTH {
+                self.dz.remove(0);
+                self.df.remove(0);
+            }
+            self.dz
+                .push(z.iter().zip(&z0).map(|(a, b)| a - b).collect());
+            self.df
+                .push(f.iter().zip(&f0).map(|(a, b)| a - b).collect());
+        }
+        self.last = Some((z.into(), f.into()));
+        let p = self.df.len();
+        if p == 0 {
+            return None;
+        }
+        // ΔF = Q R by modified Gram–Schmidt, then R γ = Qᵀ f.
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let mut q = self.df.clone();
+        let mut r = [[0.0; ANDERSON_DEPTH]; ANDERSON_DEPTH];
+        for j in 0..p {
+            let size = dot(&q[j], &q[j]).sqrt();
+            for i in 0..j {
+                let (head, tail) = q.split_at_mut(j);
+                r[i][j] = dot(&head[i], &tail[0]);
+                for (x, y) in tail[0].iter_mut().zip(&head[i]) {
+                    *x -= r[i][j] * y;
+                }
+            }
+            let norm = dot(&q[j], &q[j]).sqrt();
+            if norm.is_nan() || norm <= 1e-10 * size {
+                // A column dependent on the earlier ones: a fresh history from here.
+                self.dz.clear();
+                self.df.clear();
+                return None;
+            }
+            r[j][j] = norm;
+            q[j].iter_mut().for_each(|x| *x /= norm);
+        }
+        let mut gamma = [0.0; ANDERSON_DEPTH];
+        for j in (0..p).rev() {
+            let mut v = dot(&q[j], f);
+            for i in j + 1..p {
+                v -= r[j][i] * gamma[i];
+            }
+            gamma[j] = v / r[j][j];
+        }
+        let mut out: ContactVec<f64> = f.into();
+        for (j, g) in gamma[..p].iter().enumerate() {
+            for ((o, a), b) in out.iter_mut().zip(&self.dz[j]).zip(&self.df[j]) {
+                *o -= g * (a + b);
+            }
+        }
+        out.iter().all(|x| x.is_finite()).then_some(out)
     }
 }
 

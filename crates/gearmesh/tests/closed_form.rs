@@ -62,6 +62,7 @@ impl TwoPair {
             deviation: &self.deviation,
             laws: &self.laws,
             force: self.force,
+            structure: None,
         }
     }
 

@@ -74,6 +74,7 @@ fn fast_power_law_equals_powf_law_on_random_problems() {
             deviation: &deviation,
             laws: &fast,
             force,
+            structure: None,
         }
         .solve()
         .unwrap();
@@ -83,6 +84,7 @@ fn fast_power_law_equals_powf_law_on_random_problems() {
             deviation: &deviation,
             laws: &reference,
             force,
+            structure: None,
         }
         .solve()
         .unwrap();

@@ -10,6 +10,7 @@ use std::borrow::Cow;
 
 use super::{MeshGeometry, PairResult, PositionResult, PreparedPair};
 use crate::geometry::Side;
+use crate::numerics::chains::ChainCoupling;
 use crate::solver::{ContactVec, Problem, Solution, SolveError};
 use crate::stiffness::hertz::{ContactLaw, Law};
 use smallvec::SmallVec;
@@ -23,6 +24,8 @@ pub(super) struct ContactSet<'g> {
     laws: Cow<'g, [Law]>,
     /// Coupling C_ij (m/N), row-major n × n.
     coupling: &'g [f64],
+    /// Its chain structure (a sliced face with coupled slices).
+    structure: Option<&'g ChainCoupling>,
     /// Which contacts can touch; None: all (boxed: the healthy path moves only a null pointer).
     reachable: Option<Box<[bool]>>,
 }
@@ -44,6 +47,7 @@ impl PreparedPair {
             compliance: Cow::Borrowed(&geometry.compliance),
             laws: Cow::Borrowed(&geometry.laws),
             coupling: &geometry.coupling,
+            structure: geometry.structure.as_ref(),
             reachable: None,
         };
         let Some(faults) = self.faults() else {
@@ -132,6 +136,7 @@ impl PreparedPair {
                 deviation: &deviation,
                 laws: &set.laws,
                 force,
+                structure: set.structure,
             }
             .solve_with(&self.solver)?,
             Some(keep) => self.solve_subset(set, keep, &deviation, force)?,
@@ -213,6 +218,7 @@ impl PreparedPair {
             deviation: &pick(deviation),
             laws: &laws,
             force,
+            structure: None,
         }
         .solve_with(&self.solver)?;
         let mut sol = Solution {

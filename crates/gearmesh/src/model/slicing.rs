@@ -23,6 +23,7 @@ use super::{
 };
 use crate::geometry::{inv, GearPair, Side};
 use crate::lead::LeadModifications;
+use crate::numerics::chains::{Chain, ChainCoupling, ChainGroup};
 use crate::solver::ContactVec;
 use crate::stiffness::hertz::{Law, PowerLaw};
 use smallvec::SmallVec;
@@ -359,6 +360,8 @@ impl PreparedPair {
         // Per tooth pair: the spreading T = row-normalised K⁻¹ of its pinion and gear teeth
         // (identity for independent slices), applied to the gear-body coupling (§22.4).
         let mut spread: Vec<Option<(Vec<f64>, Vec<f64>)>> = vec![None; groups.len()];
+        // The same coupling in its chain structure (applied in O(n), numerics::chains).
+        let mut structure: Vec<ChainGroup> = Vec::new();
         if sl.coupled && n > 1 {
             for (g, group) in groups.iter().enumerate() {
                 let (k, index) = (group.slot, &group.index);
@@ -384,9 +387,21 @@ impl PreparedPair {
                             sl.neighbour_stiffness(side, h)
                         })
                         .collect();
-                    chain_compliance(&ground, &links)
+                    (
+                        chain_compliance(&ground, &links),
+                        Chain::new(&ground, &links),
+                    )
                 };
-                let (cp, cg) = (chain(Side::Pinion), chain(Side::Gear));
+                let ((cp, kp), (cg, kg)) = (chain(Side::Pinion), chain(Side::Gear));
+                let slices: Vec<usize> = (0..n).filter(|&j| index[j].is_some()).collect();
+                structure.push(ChainGroup {
+                    start: slices.first().and_then(|&j| index[j]).unwrap_or(0),
+                    levers: slices.iter().filter_map(|&j| index[j]).map(lever).collect(),
+                    slices,
+                    chains: [kp, kg],
+                    from_prev: None,
+                    from_next: None,
+                });
                 for (ja, a) in index.iter().enumerate() {
                     let Some(a) = *a else { continue };
                     for (jb, b) in index.iter().enumerate() {
@@ -438,6 +453,18 @@ impl PreparedPair {
                 }
             };
             let cs: Vec<_> = (0..n).map(at).collect();
+            let upto = (g + 1).min(structure.len());
+            if let [.., earlier, later] = &mut structure[..upto] {
+                // Onto the earlier pair's teeth from the later pair's slice j, and back.
+                earlier.from_next = Some([
+                    cs.iter().map(|c| nf * c.pinion_at_earlier).collect(),
+                    cs.iter().map(|c| nf * c.gear_at_earlier).collect(),
+                ]);
+                later.from_prev = Some([
+                    cs.iter().map(|c| nf * c.pinion_at_later).collect(),
+                    cs.iter().map(|c| nf * c.gear_at_later).collect(),
+                ]);
+            }
             let (early, late) = (&g0.index, &g1.index);
             for (ja, a) in early.iter().enumerate() {
                 let Some(a) = *a else { continue };
@@ -490,12 +517,15 @@ impl PreparedPair {
                 law.scaled(pr.lever())
             })
             .collect();
+        let structure = (structure.len() == groups.len() && !structure.is_empty())
+            .then(|| ChainCoupling::new(n, m, structure));
         MeshGeometry {
             theta_loc,
             pairs,
             compliance,
             laws,
             coupling,
+            structure,
         }
     }
 

@@ -1,6 +1,8 @@
-//! Numerical building blocks: quadrature rules, Chebyshev interpolants, a tiny dense solver, a
+//! Numerical building blocks: quadrature rules, Chebyshev interpolants, a tiny dense solver, the
+//! chain structure of a sliced face's coupling, a
 //! symmetric eigen-solver, the power x^0.9 of the contact law, bisection.
 
+pub mod chains;
 pub mod chebyshev;
 pub mod dense;
 pub mod eigen;
