@@ -666,11 +666,24 @@ impl PreparedPair {
         })
     }
 
+    /// [`Self::mesh_geometry`] with the coupling of coupled slices as the dense C, assembled entry
+    /// by entry from the inverses of the slice chains (docs/model.md §22.4) and without the
+    /// chain structure: the reference the O(m) chain path is compared with. Unsliced or with
+    /// independent slices, the same as [`Self::mesh_geometry`].
+    pub fn mesh_geometry_dense(&self, theta_loc: f64) -> MeshGeometry {
+        match &self.slicing {
+            Some(sl) => self.sliced_mesh_geometry(sl, theta_loc, true),
+            None => self.mesh_geometry(theta_loc),
+        }
+    }
+
     /// Everything at local angle θ_loc that depends on the geometry only: the pairs in the
-    /// zone, their positions, tooth compliances and the coupling between adjacent pairs.
+    /// zone, their positions, tooth compliances and the coupling between adjacent pairs (for
+    /// coupled face slices as its chain structure, [`MeshGeometry::structure`], `coupling`
+    /// empty).
     pub fn mesh_geometry(&self, theta_loc: f64) -> MeshGeometry {
         if let Some(sl) = &self.slicing {
-            return self.sliced_mesh_geometry(sl, theta_loc);
+            return self.sliced_mesh_geometry(sl, theta_loc, false);
         }
         let s = self.pairs_in_zone(theta_loc);
         let w = self.pair.face_width;
@@ -998,10 +1011,11 @@ pub struct MeshGeometry {
     pub compliance: ContactVec<f64>,
     /// The contact law of each pair.
     pub laws: ContactVec<Law>,
-    /// Coupling C_ij (m/N), row-major n × n.
+    /// Coupling C_ij (m/N), row-major n × n; empty when `structure` holds it.
     pub coupling: SmallVec<[f64; 36]>,
-    /// The same coupling in its chain structure, for a sliced face with coupled slices
-    /// (docs/model.md §22.4, [`ChainCoupling`]); None otherwise.
+    /// The coupling in its chain structure, for a sliced face with coupled slices
+    /// (docs/model.md §22.4, [`ChainCoupling`]; C itself by [`ChainCoupling::dense`]); None
+    /// otherwise.
     pub structure: Option<ChainCoupling>,
 }
 

@@ -153,9 +153,11 @@ pub struct Problem<'a, L: ContactLaw> {
     pub force: f64,
     /// The chain structure of `coupling` when the contacts are the slices of a sliced face with
     /// coupled slices (docs/model.md §22.4): C F, the gaps and the chord matrix then go through
-    /// it in O(n) ([`ChainCoupling`]) instead of the dense rows; `coupling` must hold the same
-    /// C (it serves the fallbacks: the exact Jacobian, the whole chord matrix) and
-    /// `compliance` its diagonal.
+    /// it in O(n) ([`ChainCoupling`]) instead of the dense rows, and `compliance` must be its
+    /// diagonal. `coupling` may then be empty: the steps that need the dense C (the exact
+    /// Jacobian, the whole chord matrix, the two-contact closed form) are left out, and a
+    /// solve that does not converge without them is repeated once with C from
+    /// [`ChainCoupling::dense`].
     pub structure: Option<&'a ChainCoupling>,
 }
 
@@ -231,6 +233,12 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
         self.coupling[i * self.len() + j]
     }
 
+    /// True when the dense C is given (see [`Problem::structure`]).
+    #[inline]
+    fn has_dense(&self) -> bool {
+        self.coupling.len() == self.len() * self.len()
+    }
+
     /// δ_h,i(F) of every contact, each law evaluated once (neighbours with the same law share it).
     fn deflections_at_force(&self) -> ContactVec<f64> {
         let mut out: ContactVec<f64> = ContactVec::with_capacity(self.len());
@@ -250,7 +258,10 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
         if n == 0 {
             return Err(SolveError::Invalid("no contacts"));
         }
-        if self.deviation.len() != n || self.laws.len() != n || self.coupling.len() != n * n {
+        if self.deviation.len() != n
+            || self.laws.len() != n
+            || !(self.has_dense() || self.structure.is_some() && self.coupling.is_empty())
+        {
             return Err(SolveError::Invalid("per-contact data of different lengths"));
         }
         if !(self.force > 0.0 && self.force.is_finite()) {
@@ -308,7 +319,7 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
                 self.validate(&deflections)?;
                 Ok(self.solve_single(deflections[0]))
             }
-            2 if self.laws.len() == 2 => {
+            2 if self.laws.len() == 2 && self.has_dense() => {
                 let (l1, l2) = (self.laws[0], self.laws[1]);
                 let h1 = l1.deflection(self.force);
                 let h2 = if l2 == l1 {
@@ -334,6 +345,7 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
                 let deflections = self.deflections_at_force();
                 self.validate(&deflections)?;
                 self.general(options, &deflections)
+                    .or_else(|e| self.with_dense(e, options))
             }
         }
     }
@@ -450,6 +462,9 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
     /// its secant compliance at the current share (exact for linear contact).
     fn secant_guess(&self, idx: &[usize], guess: &[f64]) -> ContactVec<f64> {
         let m = idx.len();
+        if !self.has_dense() {
+            return self.equal_shares(m);
+        }
         let (mut a, mut b) = self.bordered(
             idx,
             |i, share| (self.laws[i].secant(share), -self.deviation[i]),
@@ -552,6 +567,9 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
                 },
                 b,
             ));
+        }
+        if !self.has_dense() {
+            return None;
         }
         let runs = if blocked {
             self.coupled_runs(idx)
@@ -676,6 +694,9 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
     #[inline]
     fn newton_step(&self, idx: &[usize], at: &Residuals) -> Option<ContactVec<f64>> {
         let m = idx.len();
+        if !self.has_dense() {
+            return None;
+        }
         let dim = m + 1;
         let mut jac: Matrix = smallvec::smallvec![0.0; dim * dim];
         for (k, &i) in idx.iter().enumerate() {
@@ -791,6 +812,8 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
                 Some(c) => c.step(&at.r),
                 None => match self.newton_step(&idx, &at) {
                     Some(step) => step,
+                    // The exact Jacobian needs the dense C.
+                    None if !self.has_dense() => break,
                     None => {
                         // Singular Jacobian (every z at 0): nudge the z up and retry.
                         for (k, &i) in idx.iter().enumerate() {
@@ -905,6 +928,29 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
         let deflections = self.deflections_at_force();
         self.validate(&deflections)?;
         self.general(options, &deflections)
+            .or_else(|e| self.with_dense(e, options))
+    }
+
+    /// After a solve on the chain structure alone that did not converge: the same with the
+    /// dense C from the chains beside them, for the steps that need it (the whole chord matrix,
+    /// the exact Jacobian); `error` otherwise.
+    #[cold]
+    fn with_dense(
+        &self,
+        error: SolveError,
+        options: &SolverOptions,
+    ) -> Result<Solution, SolveError> {
+        match (&error, self.structure) {
+            (SolveError::NotConverged { .. }, Some(c)) if !self.has_dense() && !c.is_empty() => {
+                let dense = c.dense();
+                Problem {
+                    coupling: &dense,
+                    ..*self
+                }
+                .solve_with(options)
+            }
+            _ => Err(error),
+        }
     }
 
     /// The first active set: contacts whose deviation is within reach of the load (a generous

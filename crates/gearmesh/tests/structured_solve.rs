@@ -31,7 +31,7 @@ fn chord_solve_equals_the_dense_newton_solve_on_a_misaligned_helical_pair() {
         let pitch = 2.0 * std::f64::consts::PI / f64::from(a.pair().pinion.teeth);
         let mut opened = 0;
         for k in 0..24 {
-            let g = p.mesh_geometry(pitch * f64::from(k) / 24.0);
+            let g = p.mesh_geometry_dense(pitch * f64::from(k) / 24.0);
             let deviation: Vec<f64> = g.pairs.iter().map(|pr| pr.deviation()).collect();
             let problem = Problem {
                 compliance: &g.compliance,
@@ -39,7 +39,7 @@ fn chord_solve_equals_the_dense_newton_solve_on_a_misaligned_helical_pair() {
                 deviation: &deviation,
                 laws: &g.laws,
                 force: a.force(),
-                structure: g.structure.as_ref(),
+                structure: None,
             };
             let fast = problem.solve_with(&fast_options).unwrap();
             let dense = problem.solve_with(&dense_options).unwrap();
@@ -68,13 +68,16 @@ fn chord_solve_equals_the_dense_newton_solve_on_a_misaligned_helical_pair() {
     }
 }
 
-/// The O(m) chain path (docs/model.md §22.4: C F by the tridiagonal chain solves, the chord
-/// matrix factored on the chains, Anderson-accelerated steps) reaches the loads of the dense
-/// path (the geometry's dense C in every residual, gap and chord matrix) on the issue-23 pair,
-/// and its structure applies that dense C. Both stop at a scaled residual of 10⁻¹⁴
-/// (`CHORD_MARGIN` × the tolerance); the force problem's conditioning (tooth compliance
-/// against the contact law's slope, ≲ 10³) bounds their difference by ~10⁻¹¹ of the largest
-/// force: 10⁻¹⁰ is asserted.
+/// The O(m) chain path (docs/model.md §22.4: the geometry keeps C as the tridiagonal chain
+/// stiffness of each tooth's slices, C F by Thomas solves, the chord matrix factored on the
+/// chains, Anderson-accelerated steps) against the dense reference (C assembled entry by entry
+/// from the chains' inverses, `mesh_geometry_dense`, every residual, gap and chord matrix on
+/// it) on the issue-23 pair and its strongly misaligned light-load variant. The chains' C
+/// equals the assembled one to 10⁻¹² of its largest entry (rounding of two inversions). Both
+/// solves stop at a scaled residual of 10⁻¹⁴ (`CHORD_MARGIN` × the tolerance); the force
+/// problem's conditioning (tooth compliance against the contact law's slope, ≲ 10³) bounds
+/// their difference by ~10⁻¹¹ of the largest force (measured: 1.1·10⁻¹²): 10⁻¹⁰ is asserted,
+/// for the forces, δ_LSTE and the reported gaps, with the same loaded sets.
 #[test]
 fn chain_path_equals_the_dense_path_on_the_issue_23_pair() {
     let mut worst: f64 = 0.0;
@@ -83,21 +86,26 @@ fn chain_path_equals_the_dense_path_on_the_issue_23_pair() {
         let p = a.prepare();
         let options = *p.solver_options();
         let pitch = 2.0 * std::f64::consts::PI / f64::from(a.pair().pinion.teeth);
+        let d = gearmesh::deviations::PreparedDeviations::new(a.pair(), a.deviations());
         for k in 0..24 {
-            let g = p.mesh_geometry(pitch * f64::from(k) / 24.0);
+            let theta = pitch * f64::from(k) / 24.0;
+            let (g, reference) = (p.mesh_geometry(theta), p.mesh_geometry_dense(theta));
             let chains = g
                 .structure
                 .as_ref()
                 .expect("a sliced, coupled face has chains");
+            assert!(g.coupling.is_empty() && reference.structure.is_none());
             let m = g.len();
+            assert_eq!(m, reference.len());
             let dense = chains.dense();
             let top = dense.iter().fold(0.0_f64, |t, v| t.max(v.abs()));
             for i in 0..m {
+                assert!((g.compliance[i] - reference.compliance[i]).abs() <= 1e-12 * top);
                 for j in 0..m {
                     let want = if i == j {
-                        g.compliance[i]
+                        reference.compliance[i]
                     } else {
-                        g.coupling[i * m + j]
+                        reference.coupling[i * m + j]
                     };
                     assert!(
                         (dense[i * m + j] - want).abs() <= 1e-12 * top,
@@ -107,22 +115,44 @@ fn chain_path_equals_the_dense_path_on_the_issue_23_pair() {
                 }
             }
             let deviation: Vec<f64> = g.pairs.iter().map(|pr| pr.deviation()).collect();
-            let problem = |structure| Problem {
+            let fast = Problem {
                 compliance: &g.compliance,
                 coupling: &g.coupling,
                 deviation: &deviation,
                 laws: &g.laws,
                 force: a.force(),
-                structure,
-            };
-            let fast = problem(Some(chains)).solve_with(&options).unwrap();
-            let reference = problem(None).solve_with(&options).unwrap();
-            assert_eq!(fast.loaded, reference.loaded, "position {k}");
-            let top = reference.forces.iter().fold(0.0_f64, |t, f| t.max(f.abs()));
-            for (f, d) in fast.forces.iter().zip(&reference.forces) {
+                structure: Some(chains),
+            }
+            .solve_with(&options)
+            .unwrap_or_else(|e| panic!("{slope} µm, {torque} N·m, position {k}: {e}"));
+            let slow = Problem {
+                compliance: &reference.compliance,
+                coupling: &reference.coupling,
+                deviation: &deviation,
+                laws: &reference.laws,
+                force: a.force(),
+                structure: None,
+            }
+            .solve_with(&options)
+            .unwrap();
+            assert_eq!(fast.loaded, slow.loaded, "position {k}");
+            let top = slow.forces.iter().fold(0.0_f64, |t, f| t.max(f.abs()));
+            for (f, d) in fast.forces.iter().zip(&slow.forces) {
                 worst = worst.max((f - d).abs() / top);
             }
-            worst = worst.max((fast.lste - reference.lste).abs() / reference.lste.abs());
+            worst = worst.max((fast.lste - slow.lste).abs() / slow.lste.abs());
+            // The whole position (write-back, gaps through the chains or the dense rows).
+            let at = gearmesh::MeshPosition::in_first_cycle(theta);
+            let (x, y) = (
+                p.solve_geometry(&g, at, &d, a.force()).unwrap(),
+                p.solve_geometry(&reference, at, &d, a.force()).unwrap(),
+            );
+            assert!((x.k_mesh - y.k_mesh).abs() <= 1e-10 * y.k_mesh);
+            for (u, v) in x.pairs.iter().zip(&y.pairs) {
+                assert_eq!(u.loaded, v.loaded);
+                let (gu, gv) = (u.gap.unwrap(), v.gap.unwrap());
+                assert!((gu - gv).abs() <= 1e-10 * y.lste.abs(), "gap {gu} vs {gv}");
+            }
         }
     }
     assert!(worst <= 1e-10, "largest relative difference {worst:.3e}");

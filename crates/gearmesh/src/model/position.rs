@@ -147,15 +147,25 @@ impl PreparedPair {
             // The coupling of a sliced mesh is not between neighbouring list entries: each
             // contact's remaining gap is reported here.
             let n = pairs.len();
+            // C F at once through the chains (O(n)) when the set has them.
+            let chained: Option<SmallVec<[f64; 64]>> = set.structure.map(|c| {
+                let mut out: SmallVec<[f64; 64]> = smallvec::smallvec![0.0; n];
+                c.apply(&sol.forces, &mut out);
+                out
+            });
             for i in 0..n {
                 if set.reachable.as_ref().is_some_and(|r| !r[i]) {
                     pairs[i].gap = None;
                     continue;
                 }
-                let mut moved =
-                    deviation[i] + pairs[i].contact_deflection + set.compliance[i] * pairs[i].force;
-                for j in (0..n).filter(|&j| j != i) {
-                    moved += set.coupling[i * n + j] * pairs[j].force;
+                let mut moved = deviation[i] + pairs[i].contact_deflection;
+                if let Some(cf) = &chained {
+                    moved += cf[i];
+                } else {
+                    moved += set.compliance[i] * pairs[i].force;
+                    for j in (0..n).filter(|&j| j != i) {
+                        moved += set.coupling[i * n + j] * pairs[j].force;
+                    }
                 }
                 pairs[i].gap = Some(if pairs[i].loaded {
                     0.0
@@ -206,10 +216,19 @@ impl PreparedPair {
         let m = idx.len();
         let pick = |v: &[f64]| -> ContactVec<f64> { idx.iter().map(|&i| v[i]).collect() };
         let laws: ContactVec<Law> = idx.iter().map(|&i| set.laws[i]).collect();
+        // The subset's rows and columns of C (the chains' dense C when they hold it).
+        let chained: Vec<f64>;
+        let full = match set.structure {
+            Some(c) if set.coupling.is_empty() => {
+                chained = c.dense();
+                &chained[..]
+            }
+            _ => set.coupling,
+        };
         let mut coupling: SmallVec<[f64; 36]> = smallvec::smallvec![0.0; m * m];
         for (a, &i) in idx.iter().enumerate() {
             for (b, &j) in idx.iter().enumerate() {
-                coupling[a * m + b] = set.coupling[i * n + j];
+                coupling[a * m + b] = if a == b { 0.0 } else { full[i * n + j] };
             }
         }
         let sub = Problem {

@@ -256,20 +256,31 @@ impl PreparedPair {
     /// the same slice of adjacent pairs, Pasternak between the slices of one tooth) and the lead
     /// gap. `mesh_index` of each contact holds its tooth-pair slot k (0 = the pair that entered
     /// last).
-    pub(super) fn sliced_mesh_geometry(&self, sl: &FaceSlicing, theta_loc: f64) -> MeshGeometry {
-        self.sliced_mesh_geometry_with(sl, theta_loc, &|side, _, _, s| {
-            self.tooth_compliance(side, s)
-        })
+    pub(super) fn sliced_mesh_geometry(
+        &self,
+        sl: &FaceSlicing,
+        theta_loc: f64,
+        dense: bool,
+    ) -> MeshGeometry {
+        self.sliced_mesh_geometry_with(
+            sl,
+            theta_loc,
+            &|side, _, _, s| self.tooth_compliance(side, s),
+            dense,
+        )
     }
 
     /// [`Self::sliced_mesh_geometry`] with the whole-face compliances of the tooth of `side` in
     /// tooth-pair slot k at face position y and LOA position s given by `tooth` (a cracked tooth's
-    /// slices, docs/model.md §19 with §22).
+    /// slices, docs/model.md §19 with §22). Coupled slices keep the coupling as its chain
+    /// structure ([`ChainCoupling`], O(m·n) numbers, `coupling` empty) unless `dense`, which
+    /// assembles the dense C entry by entry from the chains' inverses instead (the reference).
     pub(super) fn sliced_mesh_geometry_with(
         &self,
         sl: &FaceSlicing,
         theta_loc: f64,
         tooth: &dyn Fn(Side, i64, f64, f64) -> ToothCompliance,
+        dense: bool,
     ) -> MeshGeometry {
         let p = &self.pair;
         let tol = 1e-9 * p.base_pitch;
@@ -356,11 +367,16 @@ impl PreparedPair {
             .collect();
         let levers: Vec<f64> = pairs.iter().map(PairResult::lever).collect();
         let lever = |i: usize| levers[i];
-        let mut coupling: SmallVec<[f64; 36]> = smallvec::smallvec![0.0; m * m];
+        // Coupled slices: the chain structure (numerics::chains), or with `dense` the dense C.
+        let chained = sl.coupled && n > 1 && !dense;
+        let mut coupling: SmallVec<[f64; 36]> = if chained {
+            SmallVec::new()
+        } else {
+            smallvec::smallvec![0.0; m * m]
+        };
         // Per tooth pair: the spreading T = row-normalised K⁻¹ of its pinion and gear teeth
         // (identity for independent slices), applied to the gear-body coupling (§22.4).
         let mut spread: Vec<Option<(Vec<f64>, Vec<f64>)>> = vec![None; groups.len()];
-        // The same coupling in its chain structure (applied in O(n), numerics::chains).
         let mut structure: Vec<ChainGroup> = Vec::new();
         if sl.coupled && n > 1 {
             for (g, group) in groups.iter().enumerate() {
@@ -387,21 +403,32 @@ impl PreparedPair {
                             sl.neighbour_stiffness(side, h)
                         })
                         .collect();
-                    (
-                        chain_compliance(&ground, &links),
-                        Chain::new(&ground, &links),
-                    )
+                    if chained {
+                        (Vec::new(), Some(Chain::new(&ground, &links)))
+                    } else {
+                        (chain_compliance(&ground, &links), None)
+                    }
                 };
                 let ((cp, kp), (cg, kg)) = (chain(Side::Pinion), chain(Side::Gear));
-                let slices: Vec<usize> = (0..n).filter(|&j| index[j].is_some()).collect();
-                structure.push(ChainGroup {
-                    start: slices.first().and_then(|&j| index[j]).unwrap_or(0),
-                    levers: slices.iter().filter_map(|&j| index[j]).map(lever).collect(),
-                    slices,
-                    chains: [kp, kg],
-                    from_prev: None,
-                    from_next: None,
-                });
+                if let (Some(kp), Some(kg)) = (kp, kg) {
+                    // C_aa = λ² (K_p⁻¹ + K_g⁻¹)_jj; the rest stays in the chains.
+                    for (j, a) in index.iter().enumerate() {
+                        if let Some(a) = *a {
+                            compliance[a] =
+                                lever(a) * lever(a) * (kp.compliance(j) + kg.compliance(j));
+                        }
+                    }
+                    let slices: Vec<usize> = (0..n).filter(|&j| index[j].is_some()).collect();
+                    structure.push(ChainGroup {
+                        start: slices.first().and_then(|&j| index[j]).unwrap_or(0),
+                        levers: slices.iter().filter_map(|&j| index[j]).map(lever).collect(),
+                        slices,
+                        chains: [kp, kg],
+                        from_prev: None,
+                        from_next: None,
+                    });
+                    continue;
+                }
                 for (ja, a) in index.iter().enumerate() {
                     let Some(a) = *a else { continue };
                     for (jb, b) in index.iter().enumerate() {
@@ -453,8 +480,11 @@ impl PreparedPair {
                 }
             };
             let cs: Vec<_> = (0..n).map(at).collect();
-            let upto = (g + 1).min(structure.len());
-            if let [.., earlier, later] = &mut structure[..upto] {
+            let (early, late) = (&g0.index, &g1.index);
+            if chained {
+                let [earlier, later] = &mut structure[g - 1..=g] else {
+                    unreachable!("one chain group per tooth pair");
+                };
                 // Onto the earlier pair's teeth from the later pair's slice j, and back.
                 earlier.from_next = Some([
                     cs.iter().map(|c| nf * c.pinion_at_earlier).collect(),
@@ -464,8 +494,25 @@ impl PreparedPair {
                     cs.iter().map(|c| nf * c.pinion_at_later).collect(),
                     cs.iter().map(|c| nf * c.gear_at_later).collect(),
                 ]);
+                // The same slice of both pairs: its share T_jj = (K⁻¹)_jj/(K⁻¹1)_j reported.
+                let share = |t: &ChainGroup, side: usize, j: usize| {
+                    t.chains[side].compliance(j) * t.chains[side].inv_row_sum(j)
+                };
+                for (j, c) in cs.iter().enumerate() {
+                    let (Some(a), Some(b)) = (early[j], late[j]) else {
+                        continue;
+                    };
+                    pairs[a].coupling_next = Some((
+                        nf * c.pinion_at_earlier * share(earlier, 0, j),
+                        nf * c.gear_at_earlier * share(earlier, 1, j),
+                    ));
+                    pairs[b].coupling_prev = Some((
+                        nf * c.pinion_at_later * share(later, 0, j),
+                        nf * c.gear_at_later * share(later, 1, j),
+                    ));
+                }
+                continue;
             }
-            let (early, late) = (&g0.index, &g1.index);
             for (ja, a) in early.iter().enumerate() {
                 let Some(a) = *a else { continue };
                 for (jb, b) in late.iter().enumerate() {
@@ -517,8 +564,7 @@ impl PreparedPair {
                 law.scaled(pr.lever())
             })
             .collect();
-        let structure = (structure.len() == groups.len() && !structure.is_empty())
-            .then(|| ChainCoupling::new(n, m, structure));
+        let structure = chained.then(|| ChainCoupling::new(n, m, structure));
         MeshGeometry {
             theta_loc,
             pairs,
@@ -552,11 +598,16 @@ impl PreparedPair {
                 .any(|&side| f.is_cracked(side, tooth_of(side, pr.mesh_index)))
         });
         cracked.then(|| {
-            self.sliced_mesh_geometry_with(sl, geometry.theta_loc, &|side, k, y, s| {
-                let healthy = self.tooth_compliance(side, s);
-                f.slice_compliance(&self.pair, side, tooth_of(side, k), s, y, healthy)
-                    .unwrap_or(healthy)
-            })
+            self.sliced_mesh_geometry_with(
+                sl,
+                geometry.theta_loc,
+                &|side, k, y, s| {
+                    let healthy = self.tooth_compliance(side, s);
+                    f.slice_compliance(&self.pair, side, tooth_of(side, k), s, y, healthy)
+                        .unwrap_or(healthy)
+                },
+                geometry.structure.is_none(),
+            )
         })
     }
 }

@@ -18,11 +18,6 @@
 //! neighbours' forces weighted by w), each O(n) by the Thomas algorithm with the pivots kept
 //! (Golub & Van Loan, *Matrix Computations*, 4th ed., §4.3.6): O(m) against the dense O(m²).
 
-use smallvec::SmallVec;
-
-/// Scratch vectors on the stack up to this many entries.
-type Scratch = SmallVec<[f64; 256]>;
-
 /// A chain of n springs to ground coupled by springs between neighbours, its stiffness
 /// K = tridiag(−k_{j−1}, a_j, −k_j) factored: pivots δ_0 = a_0, δ_j = a_j − k_{j−1}²/δ_{j−1}.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,17 +91,52 @@ impl Chain {
     /// x_j = y_j + (k_j/δ_j) x_{j+1}).
     #[inline]
     pub fn solve(&self, x: &mut [f64]) {
-        let n = self.diag.len();
+        let x = &mut x[..self.diag.len()];
         let mut prev = 0.0;
-        for j in 0..n {
+        for (j, (xj, ip)) in x.iter_mut().zip(&self.inv_pivot).enumerate() {
             let k = if j > 0 { self.links[j - 1] } else { 0.0 };
-            prev = (x[j] + k * prev) * self.inv_pivot[j];
-            x[j] = prev;
+            prev = (*xj + k * prev) * ip;
+            *xj = prev;
         }
-        let mut next = x[n - 1];
-        for j in (0..n - 1).rev() {
-            next = x[j] + self.ratio[j] * next;
-            x[j] = next;
+        let (head, last) = x.split_at_mut(x.len() - 1);
+        let mut next = last[0];
+        for (xj, r) in head.iter_mut().zip(&self.ratio).rev() {
+            next = *xj + r * next;
+            *xj = next;
+        }
+    }
+
+    /// x = A⁻¹ x and y = B⁻¹ y for two chains of the same length, in one pass (two independent
+    /// recurrences side by side).
+    #[inline]
+    fn solve_two(a: &Self, b: &Self, x: &mut [f64], y: &mut [f64]) {
+        let n = a.diag.len();
+        let (x, y) = (&mut x[..n], &mut y[..n]);
+        let (mut px, mut py) = (x[0] * a.inv_pivot[0], y[0] * b.inv_pivot[0]);
+        (x[0], y[0]) = (px, py);
+        let pivots = a.inv_pivot[1..].iter().zip(&b.inv_pivot[1..]);
+        let links = a.links.iter().zip(&b.links);
+        for (((xj, yj), (ka, kb)), (ia, ib)) in x[1..]
+            .iter_mut()
+            .zip(y[1..].iter_mut())
+            .zip(links)
+            .zip(pivots)
+        {
+            px = (*xj + ka * px) * ia;
+            py = (*yj + kb * py) * ib;
+            (*xj, *yj) = (px, py);
+        }
+        let (mut nx, mut ny) = (px, py);
+        let ratios = a.ratio.iter().zip(&b.ratio);
+        for ((xj, yj), (ra, rb)) in x[..n - 1]
+            .iter_mut()
+            .zip(y[..n - 1].iter_mut())
+            .zip(ratios)
+            .rev()
+        {
+            nx = *xj + ra * nx;
+            ny = *yj + rb * ny;
+            (*xj, *yj) = (nx, ny);
         }
     }
 
@@ -159,10 +189,11 @@ impl ChainGroup {
 
     /// The n-vector of λ_c x_c on the slices of the pair's contacts (0 elsewhere).
     #[inline]
-    fn spread(&self, x: &[f64], out: &mut [f64]) {
+    fn scatter(&self, x: &[f64], out: &mut [f64]) {
         out.fill(0.0);
-        for (k, (&j, &l)) in self.slices.iter().zip(&self.levers).enumerate() {
-            out[j] = l * x[self.start + k];
+        let x = &x[self.start..self.start + self.len()];
+        for ((&j, &l), &v) in self.slices.iter().zip(&self.levers).zip(x) {
+            out[j] = l * v;
         }
     }
 }
@@ -236,48 +267,53 @@ impl ChainCoupling {
     pub fn apply(&self, f: &[f64], out: &mut [f64]) {
         let n = self.n;
         let p = self.groups.len();
-        let mut loads: Scratch = smallvec::smallvec![0.0; p * n];
+        // The slice loads λ f of every pair, then four n-vectors of scratch.
+        let mut buf = vec![0.0; (p + 4) * n];
+        let (loads, scratch) = buf.split_at_mut(p * n);
+        let (own, body) = scratch.split_at_mut(2 * n);
+        let (own_p, own_g) = own.split_at_mut(n);
+        let (body_p, body_g) = body.split_at_mut(n);
         for (g, q) in self.groups.iter().zip(loads.chunks_exact_mut(n)) {
-            g.spread(f, q);
+            g.scatter(f, q);
         }
-        let mut own: Scratch = smallvec::smallvec![0.0; n];
-        let mut body: Scratch = smallvec::smallvec![0.0; n];
-        let mut total: Scratch = smallvec::smallvec![0.0; n];
+        let loads = &*loads;
         for (gi, g) in self.groups.iter().enumerate() {
+            let [cp, cg] = &g.chains;
             let q = &loads[gi * n..gi * n + n];
-            total.fill(0.0);
-            for (s, chain) in g.chains.iter().enumerate() {
-                own.copy_from_slice(q);
-                chain.solve(&mut own);
-                let mut any = false;
-                body.fill(0.0);
-                if let (Some(w), true) = (&g.from_prev, gi > 0) {
-                    let qp = &loads[(gi - 1) * n..gi * n];
-                    for ((b, w), q) in body.iter_mut().zip(&w[s]).zip(qp) {
-                        *b += w * q;
+            own_p.copy_from_slice(q);
+            own_g.copy_from_slice(q);
+            Chain::solve_two(cp, cg, own_p, own_g);
+            let prev = g.from_prev.as_ref().filter(|_| gi > 0);
+            let next = g.from_next.as_ref().filter(|_| gi + 1 < p);
+            let body = match (prev, next) {
+                (None, None) => false,
+                _ => {
+                    body_p.fill(0.0);
+                    body_g.fill(0.0);
+                    for (w, other) in [(prev, gi.wrapping_sub(1)), (next, gi + 1)] {
+                        let Some([wp, wg]) = w else { continue };
+                        let q = &loads[other * n..other * n + n];
+                        for (((bp, bg), (wp, wg)), q) in body_p
+                            .iter_mut()
+                            .zip(body_g.iter_mut())
+                            .zip(wp.iter().zip(wg))
+                            .zip(q)
+                        {
+                            *bp += wp * q;
+                            *bg += wg * q;
+                        }
                     }
-                    any = true;
+                    Chain::solve_two(cp, cg, body_p, body_g);
+                    true
                 }
-                if let (Some(w), true) = (&g.from_next, gi + 1 < p) {
-                    let qn = &loads[(gi + 1) * n..(gi + 2) * n];
-                    for ((b, w), q) in body.iter_mut().zip(&w[s]).zip(qn) {
-                        *b += w * q;
-                    }
-                    any = true;
+            };
+            let out = &mut out[g.start..g.start + g.len()];
+            for ((o, &j), &l) in out.iter_mut().zip(&g.slices).zip(&g.levers) {
+                let mut t = own_p[j] + own_g[j];
+                if body {
+                    t += body_p[j] * cp.inv_row_sum[j] + body_g[j] * cg.inv_row_sum[j];
                 }
-                if any {
-                    chain.solve(&mut body);
-                    for (j, t) in total.iter_mut().enumerate() {
-                        *t += own[j] + body[j] * chain.inv_row_sum[j];
-                    }
-                } else {
-                    for (t, o) in total.iter_mut().zip(own.iter()) {
-                        *t += o;
-                    }
-                }
-            }
-            for (k, (&j, &l)) in g.slices.iter().zip(&g.levers).enumerate() {
-                out[g.start + k] = l * total[j];
+                *o = l * t;
             }
         }
     }
@@ -307,10 +343,11 @@ impl ChainCoupling {
     pub fn factor(&self, active: &[bool], slopes: &[f64]) -> Option<ChainFactors<'_>> {
         let n = self.n;
         let mut blocks = Vec::with_capacity(self.groups.len());
+        let mut lam = vec![0.0; n];
         for g in &self.groups {
             // Per slice: λ²/E of an active contact (0 elsewhere), then the 2 × 2 block Thomas
             // pivots S_j⁻¹ of [K_p + Λ, Λ; Λ, K_g + Λ].
-            let mut lam: Scratch = smallvec::smallvec![0.0; n];
+            lam.fill(0.0);
             for (k, (&j, &l)) in g.slices.iter().zip(&g.levers).enumerate() {
                 let c = g.start + k;
                 if active[c] {
@@ -387,63 +424,93 @@ impl ChainFactors<'_> {
     fn forward(&self, x: &mut [f64]) {
         let c = self.coupling;
         let n = c.n;
-        let mut body: Scratch = smallvec::smallvec![0.0; n];
-        let mut load: Scratch = smallvec::smallvec![0.0; n];
-        let mut u: SmallVec<[[f64; 2]; 128]> = smallvec::smallvec![[0.0; 2]; n];
+        let mut buf = vec![0.0; 4 * n];
+        let (load, rest) = buf.split_at_mut(n);
+        let (body_p, rest) = rest.split_at_mut(n);
+        let (body_g, u) = rest.split_at_mut(n);
         for (gi, g) in c.groups.iter().enumerate() {
+            let [cp, cg] = &g.chains;
+            let (start, len) = (g.start, g.len());
             // The previous pair's (solved) forces on this pair's rows.
-            if let (Some(w), true) = (&g.from_prev, gi > 0) {
-                c.groups[gi - 1].spread(x, &mut load);
-                let mut total: Scratch = smallvec::smallvec![0.0; n];
-                for (s, chain) in g.chains.iter().enumerate() {
-                    for ((b, w), q) in body.iter_mut().zip(&w[s]).zip(load.iter()) {
-                        *b = w * q;
-                    }
-                    chain.solve(&mut body);
-                    for (j, t) in total.iter_mut().enumerate() {
-                        *t += body[j] * chain.inv_row_sum[j];
-                    }
+            if let (Some([wp, wg]), true) = (&g.from_prev, gi > 0) {
+                c.groups[gi - 1].scatter(x, load);
+                for (((bp, bg), (wp, wg)), q) in body_p
+                    .iter_mut()
+                    .zip(body_g.iter_mut())
+                    .zip(wp.iter().zip(wg))
+                    .zip(load.iter())
+                {
+                    (*bp, *bg) = (wp * q, wg * q);
                 }
-                for (k, (&j, &l)) in g.slices.iter().zip(&g.levers).enumerate() {
-                    x[g.start + k] -= l * total[j];
+                Chain::solve_two(cp, cg, body_p, body_g);
+                for ((xc, &j), &l) in x[start..start + len]
+                    .iter_mut()
+                    .zip(&g.slices)
+                    .zip(&g.levers)
+                {
+                    *xc -= l * (body_p[j] * cp.inv_row_sum[j] + body_g[j] * cg.inv_row_sum[j]);
                 }
             }
             // ρ on the slices.
             load.fill(0.0);
-            for (k, (&j, &l)) in g.slices.iter().zip(&g.levers).enumerate() {
-                let i = g.start + k;
-                if self.active[i] {
-                    load[j] = l * x[i] / self.slopes[i];
+            let active = &self.active[start..start + len];
+            let slopes = &self.slopes[start..start + len];
+            for ((((xc, &j), &l), &a), &e) in x[start..start + len]
+                .iter_mut()
+                .zip(&g.slices)
+                .zip(&g.levers)
+                .zip(active)
+                .zip(slopes)
+            {
+                if a {
+                    load[j] = l * *xc / e;
                 } else {
-                    x[i] = 0.0;
+                    *xc = 0.0;
                 }
             }
             // Block Thomas: forward g_j = S_j⁻¹ (ρ_j (1, 1) + D_{j−1} g_{j−1}), back
-            // u_j = g_j + S_j⁻¹ D_j u_{j+1}.
-            let [cp, cg] = &g.chains;
+            // u_j = g_j + S_j⁻¹ D_j u_{j+1} (u_j = (u_p + u_g)_j kept, with the parts a, b).
             let inv = &self.blocks[gi];
             let (mut a, mut b) = (0.0, 0.0);
-            for j in 0..n {
-                let (mut r1, mut r2) = (load[j], load[j]);
+            let (ua, ub) = (&mut body_p[..], &mut body_g[..]);
+            for (j, ((&r, &[p, q, s]), (oa, ob))) in load
+                .iter()
+                .zip(inv)
+                .zip(ua.iter_mut().zip(ub.iter_mut()))
+                .enumerate()
+            {
+                let (mut r1, mut r2) = (r, r);
                 if j > 0 {
                     r1 += cp.links[j - 1] * a;
                     r2 += cg.links[j - 1] * b;
                 }
-                let [p, q, r] = inv[j];
-                (a, b) = (p * r1 + q * r2, q * r1 + r * r2);
-                u[j] = [a, b];
+                (a, b) = (p * r1 + q * r2, q * r1 + s * r2);
+                (*oa, *ob) = (a, b);
             }
-            for j in (0..n - 1).rev() {
-                let [p, q, r] = inv[j];
-                let (d1, d2) = (cp.links[j] * a, cg.links[j] * b);
-                a = u[j][0] + p * d1 + q * d2;
-                b = u[j][1] + q * d1 + r * d2;
-                u[j] = [a, b];
+            u[n - 1] = a + b;
+            let links = cp.links.iter().zip(&cg.links);
+            for ((((&[p, q, s], (kp, kg)), oa), ob), uj) in inv[..n - 1]
+                .iter()
+                .zip(links)
+                .zip(&ua[..n - 1])
+                .zip(&ub[..n - 1])
+                .zip(u[..n - 1].iter_mut())
+                .rev()
+            {
+                let (d1, d2) = (kp * a, kg * b);
+                a = oa + p * d1 + q * d2;
+                b = ob + q * d1 + s * d2;
+                *uj = a + b;
             }
-            for (k, (&j, &l)) in g.slices.iter().zip(&g.levers).enumerate() {
-                let i = g.start + k;
-                if self.active[i] {
-                    x[i] = (x[i] - l * (u[j][0] + u[j][1])) / self.slopes[i];
+            for ((((xc, &j), &l), &a), &e) in x[start..start + len]
+                .iter_mut()
+                .zip(&g.slices)
+                .zip(&g.levers)
+                .zip(active)
+                .zip(slopes)
+            {
+                if a {
+                    *xc = (*xc - l * u[j]) / e;
                 }
             }
         }
