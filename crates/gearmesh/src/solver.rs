@@ -253,14 +253,17 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
         out
     }
 
-    fn validate(&self, deflections: &[f64]) -> Result<(), SolveError> {
+    /// The checks of the data; `rows`: no chain structure, the dense C required (a constant
+    /// at the one- and two-contact call sites, whose checks are then the dense ones alone).
+    #[inline]
+    fn validate(&self, deflections: &[f64], rows: bool) -> Result<(), SolveError> {
         let n = self.len();
         if n == 0 {
             return Err(SolveError::Invalid("no contacts"));
         }
         if self.deviation.len() != n
             || self.laws.len() != n
-            || !(self.has_dense() || self.structure.is_some() && self.coupling.is_empty())
+            || !(self.has_dense() || !rows && self.coupling.is_empty())
         {
             return Err(SolveError::Invalid("per-contact data of different lengths"));
         }
@@ -278,7 +281,7 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
             if !(d.is_finite() && d > 0.0) {
                 return Err(SolveError::Invalid("contact law"));
             }
-            if self.structure.is_none() {
+            if rows {
                 for j in 0..n {
                     if i != j && !self.c(i, j).is_finite() {
                         return Err(SolveError::Invalid("coupling compliance not finite"));
@@ -286,7 +289,7 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
                 }
             }
         }
-        if self.structure.is_some_and(|c| !c.is_valid_for(n)) {
+        if !rows && self.structure.is_some_and(|c| !c.is_valid_for(n)) {
             return Err(SolveError::Invalid(
                 "coupling structure not finite or not of these contacts",
             ));
@@ -314,12 +317,12 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
             0 => Err(SolveError::Invalid("no contacts")),
             // One and two contacts (every spur position): the law's deflections at F on the
             // stack, no per-contact vectors before the solution.
-            1 if self.laws.len() == 1 => {
+            1 if self.laws.len() == 1 && self.structure.is_none() => {
                 let deflections = [self.laws[0].deflection(self.force)];
-                self.validate(&deflections)?;
+                self.validate(&deflections, true)?;
                 Ok(self.solve_single(deflections[0]))
             }
-            2 if self.laws.len() == 2 && self.has_dense() => {
+            2 if self.laws.len() == 2 && self.structure.is_none() => {
                 let (l1, l2) = (self.laws[0], self.laws[1]);
                 let h1 = l1.deflection(self.force);
                 let h2 = if l2 == l1 {
@@ -328,7 +331,7 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
                     l2.deflection(self.force)
                 };
                 let deflections = [h1, h2];
-                self.validate(&deflections)?;
+                self.validate(&deflections, true)?;
                 // The closed form, else one change at a time (two contacts have four sets).
                 match self.solve_two(options, &deflections) {
                     Some(sol) => Ok(sol),
@@ -343,7 +346,7 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
             }
             _ => {
                 let deflections = self.deflections_at_force();
-                self.validate(&deflections)?;
+                self.validate(&deflections, self.structure.is_none())?;
                 self.general(options, &deflections)
                     .or_else(|e| self.with_dense(e, options))
             }
@@ -926,7 +929,7 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
             return Err(SolveError::Invalid("no contacts"));
         }
         let deflections = self.deflections_at_force();
-        self.validate(&deflections)?;
+        self.validate(&deflections, self.structure.is_none())?;
         self.general(options, &deflections)
             .or_else(|e| self.with_dense(e, options))
     }
