@@ -37,6 +37,16 @@ fn inline<T: Copy + Default>(values: [T; 2], len: usize) -> ContactVec<T> {
     ContactVec::from_buf_and_len(buf, len)
 }
 
+/// n zeros, inline up to 64 (from a zeroed buffer: no element-wise pushes).
+#[inline]
+fn zeros(n: usize) -> SmallVec<[f64; 64]> {
+    if n <= 64 {
+        SmallVec::from_buf_and_len([0.0; 64], n)
+    } else {
+        SmallVec::from_vec(vec![0.0; n])
+    }
+}
+
 /// A row-major matrix over contacts, inline up to [`INLINE_CONTACTS`]² entries.
 type Matrix = SmallVec<[f64; (INLINE_CONTACTS + 1) * (INLINE_CONTACTS + 1)]>;
 
@@ -651,7 +661,7 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
         let mut f: ContactVec<f64> = smallvec::smallvec![0.0; m];
         let mut df: ContactVec<f64> = smallvec::smallvec![0.0; m];
         // The forces on every contact (0 off the set): the coupling sum runs over whole rows.
-        let mut all: SmallVec<[f64; 64]> = smallvec::smallvec![0.0; n];
+        let mut all = zeros(n);
         for (k, &i) in idx.iter().enumerate() {
             (f[k], df[k]) = self.laws[i].force(z[k]);
             all[i] = f[k];
@@ -661,9 +671,9 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
         let mut total = 0.0;
         let dscale = scale + z[m].abs();
         // With the chain structure, C F on every contact in O(n) (the diagonal included).
-        let mut moved: SmallVec<[f64; 64]> = SmallVec::new();
+        let mut moved = SmallVec::new();
         if let Some(c) = self.structure {
-            moved.resize(n, 0.0);
+            moved = zeros(n);
             c.apply(&all, &mut moved);
         }
         for (k, &i) in idx.iter().enumerate() {
@@ -887,9 +897,9 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
         let mut worst: Option<(usize, f64)> = None;
         // With the chain structure, C F once for every gap (an open contact carries nothing, so
         // the diagonal adds nothing).
-        let mut moved: SmallVec<[f64; 64]> = SmallVec::new();
+        let mut moved = SmallVec::new();
         if let Some(c) = self.structure {
-            moved.resize(self.len(), 0.0);
+            moved = zeros(self.len());
             c.apply(&eq.forces, &mut moved);
         }
         for i in 0..self.len() {
@@ -1192,8 +1202,10 @@ const ANDERSON_DEPTH: usize = 5;
 /// Anderson acceleration (type II) of the fixed-point iteration z ← z + f(z), f the chord step
 /// (D. G. Anderson, J. ACM 12 (1965) 547–560; H. F. Walker & P. Ni, SIAM J. Numer. Anal. 49
 /// (2011) 1715–1735): with the differences ΔZ, ΔF of the last [`ANDERSON_DEPTH`] iterates and
-/// their steps, γ = argmin ‖f_k − ΔF γ‖₂ and the step f_k − (ΔZ + ΔF) γ. On a linear problem it
-/// is GMRES preconditioned by the chord matrix (Walker & Ni, Theorem 2.2).
+/// their steps, γ = argmin ‖f_k − ΔF γ‖₂ (by the normal equations ΔFᵀΔF γ = ΔFᵀ f_k, the Gram
+/// matrix kept from step to step) and the step f_k − (ΔZ + ΔF) γ. On a linear problem it is
+/// GMRES preconditioned by the chord matrix (Walker & Ni, Theorem 2.2). Every step is checked by
+/// the line search on the true residuals, a failed one replaced by the chord's own.
 #[derive(Default)]
 struct Anderson {
     /// z_{k−1} and f_{k−1}.
@@ -1201,57 +1213,52 @@ struct Anderson {
     /// Columns z_k − z_{k−1} and f_k − f_{k−1}, oldest first.
     dz: Vec<ContactVec<f64>>,
     df: Vec<ContactVec<f64>>,
+    /// (ΔFᵀΔF)_ij of the columns.
+    gram: [[f64; ANDERSON_DEPTH]; ANDERSON_DEPTH],
 }
 
 impl Anderson {
     /// Records the iterate z and its step f; the accelerated step, None without history or
-    /// with a (numerically) rank-deficient ΔF.
+    /// with a (numerically) singular ΔFᵀΔF.
     fn step(&mut self, z: &[f64], f: &[f64]) -> Option<ContactVec<f64>> {
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         if let Some((z0, f0)) = self.last.take() {
             if self.df.len() == ANDERSON_DEPTH {
                 self.dz.remove(0);
                 self.df.remove(0);
+                for i in 1..ANDERSON_DEPTH {
+                    for j in 1..ANDERSON_DEPTH {
+                        self.gram[i - 1][j - 1] = self.gram[i][j];
+                    }
+                }
             }
+            let col: ContactVec<f64> = f.iter().zip(&f0).map(|(a, b)| a - b).collect();
+            let p = self.df.len();
+            for (i, c) in self.df.iter().enumerate() {
+                let g = dot(c, &col);
+                (self.gram[i][p], self.gram[p][i]) = (g, g);
+            }
+            self.gram[p][p] = dot(&col, &col);
             self.dz
                 .push(z.iter().zip(&z0).map(|(a, b)| a - b).collect());
-            self.df
-                .push(f.iter().zip(&f0).map(|(a, b)| a - b).collect());
+            self.df.push(col);
         }
         self.last = Some((z.into(), f.into()));
         let p = self.df.len();
         if p == 0 {
             return None;
         }
-        // ΔF = Q R by modified Gram–Schmidt, then R γ = Qᵀ f.
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let mut q = self.df.clone();
-        let mut r = [[0.0; ANDERSON_DEPTH]; ANDERSON_DEPTH];
-        for j in 0..p {
-            let size = dot(&q[j], &q[j]).sqrt();
-            for i in 0..j {
-                let (head, tail) = q.split_at_mut(j);
-                r[i][j] = dot(&head[i], &tail[0]);
-                for (x, y) in tail[0].iter_mut().zip(&head[i]) {
-                    *x -= r[i][j] * y;
-                }
-            }
-            let norm = dot(&q[j], &q[j]).sqrt();
-            if norm.is_nan() || norm <= 1e-10 * size {
-                // A column dependent on the earlier ones: a fresh history from here.
-                self.dz.clear();
-                self.df.clear();
-                return None;
-            }
-            r[j][j] = norm;
-            q[j].iter_mut().for_each(|x| *x /= norm);
-        }
+        let mut a = [0.0; ANDERSON_DEPTH * ANDERSON_DEPTH];
         let mut gamma = [0.0; ANDERSON_DEPTH];
-        for j in (0..p).rev() {
-            let mut v = dot(&q[j], f);
-            for i in j + 1..p {
-                v -= r[j][i] * gamma[i];
-            }
-            gamma[j] = v / r[j][j];
+        for i in 0..p {
+            a[i * p..i * p + p].copy_from_slice(&self.gram[i][..p]);
+            gamma[i] = dot(&self.df[i], f);
+        }
+        if !solve_flat(&mut a[..p * p], &mut gamma[..p], p) {
+            // Dependent columns: a fresh history from here.
+            self.dz.clear();
+            self.df.clear();
+            return None;
         }
         let mut out: ContactVec<f64> = f.into();
         for (j, g) in gamma[..p].iter().enumerate() {
