@@ -90,7 +90,10 @@ pub enum Jacobian {
     /// triangle over the tooth pairs ([`BorderedBlocks`], docs/model.md §22.3). A step that the
     /// line search rejects or that reduces the residual less than fourfold refactors at the
     /// current forces (block-wise, then whole), then falls back to the exact Jacobian. The
-    /// steps go on to [`CHORD_MARGIN`] × the tolerance.
+    /// steps go on to [`CHORD_MARGIN`] × the tolerance. With the chain structure of a sliced
+    /// face ([`Problem::structure`]) the blocks are the tooth pairs, factored on their chains
+    /// ([`ChainCoupling::factor`], O(n) each), and the steps are Anderson-accelerated (depth
+    /// 5, Walker & Ni, SIAM J. Numer. Anal. 49 (2011) 1715–1735; docs/model.md §22.3).
     Frozen,
 }
 

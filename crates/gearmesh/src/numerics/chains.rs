@@ -16,7 +16,7 @@
 //!
 //! So C F needs, per pair and side, two tridiagonal solves (the pair's own forces, and the
 //! neighbours' forces weighted by w), each O(n) by the Thomas algorithm with the pivots kept
-//! (Golub & Van Loan, *Matrix Computations*, 4th ed., §4.3.6): O(m) against the dense O(m²).
+//! (Golub & Van Loan, *Matrix Computations*, 4th ed., §4.3): O(m) against the dense O(m²).
 
 /// A chain of n springs to ground coupled by springs between neighbours, its stiffness
 /// K = tridiag(−k_{j−1}, a_j, −k_j) factored: pivots δ_0 = a_0, δ_j = a_j − k_{j−1}²/δ_{j−1}.
