@@ -901,9 +901,13 @@ impl<'a, L: ContactLaw> Problem<'a, L> {
         // With the chain structure, C F once for every gap (an open contact carries nothing, so
         // the diagonal adds nothing).
         let mut moved = SmallVec::new();
-        if let Some(c) = self.structure {
-            moved = zeros(self.len());
-            c.apply(&eq.forces, &mut moved);
+        match self.structure {
+            // No open contact, no gap to check.
+            Some(c) if set.iter().any(|&s| !s) => {
+                moved = zeros(self.len());
+                c.apply(&eq.forces, &mut moved);
+            }
+            _ => {}
         }
         for i in 0..self.len() {
             let v = if set[i] {

@@ -148,9 +148,13 @@ impl PreparedPair {
             // contact's remaining gap is reported here.
             let n = pairs.len();
             // C F at once through the chains (O(n)) when the set has them.
+            // (A loaded contact's gap is 0: nothing to compute when every contact is loaded.)
+            let open = pairs.iter().any(|pr| !pr.loaded);
             let chained: Option<SmallVec<[f64; 64]>> = set.structure.map(|c| {
                 let mut out: SmallVec<[f64; 64]> = smallvec::smallvec![0.0; n];
-                c.apply(&sol.forces, &mut out);
+                if open {
+                    c.apply(&sol.forces, &mut out);
+                }
                 out
             });
             for i in 0..n {
