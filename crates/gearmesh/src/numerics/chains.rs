@@ -207,12 +207,44 @@ pub struct ChainCoupling {
     m: usize,
     /// The tooth pairs, in the order of their contacts.
     groups: Vec<ChainGroup>,
+    /// The structure is consistent (the pairs' contacts in order, slices within n, lengths n)
+    /// and every number finite: checked once, the fields being private.
+    consistent: bool,
 }
 
 impl ChainCoupling {
     /// The coupling of `m` contacts in the tooth pairs `groups` of `n` slices each.
     pub fn new(n: usize, m: usize, groups: Vec<ChainGroup>) -> Self {
-        Self { n, m, groups }
+        let mut out = Self {
+            n,
+            m,
+            groups,
+            consistent: false,
+        };
+        out.consistent = out.check();
+        out
+    }
+
+    /// The checks of [`Self::is_valid_for`] on the whole structure.
+    fn check(&self) -> bool {
+        let mut next = 0;
+        for g in &self.groups {
+            if g.start != next
+                || g.levers.len() != g.len()
+                || g.chains.iter().any(|c| c.len() != self.n || !c.is_finite())
+                || g.slices.iter().any(|&j| j >= self.n)
+                || !g.levers.iter().all(|l| l.is_finite())
+            {
+                return false;
+            }
+            for w in g.from_prev.iter().chain(&g.from_next).flatten() {
+                if w.len() != self.n || !w.iter().all(|x| x.is_finite()) {
+                    return false;
+                }
+            }
+            next += g.len();
+        }
+        next == self.m
     }
 
     /// Number of contacts m.
@@ -243,24 +275,7 @@ impl ChainCoupling {
 
     /// True when the structure covers `m` contacts in order and every number is finite.
     pub fn is_valid_for(&self, m: usize) -> bool {
-        let mut next = 0;
-        for g in &self.groups {
-            if g.start != next
-                || g.levers.len() != g.len()
-                || g.chains.iter().any(|c| c.len() != self.n || !c.is_finite())
-                || g.slices.iter().any(|&j| j >= self.n)
-                || !g.levers.iter().all(|l| l.is_finite())
-            {
-                return false;
-            }
-            for w in g.from_prev.iter().chain(&g.from_next).flatten() {
-                if w.len() != self.n || !w.iter().all(|x| x.is_finite()) {
-                    return false;
-                }
-            }
-            next += g.len();
-        }
-        next == m && m == self.m
+        self.consistent && m == self.m
     }
 
     /// out = C f (all m contacts, the diagonal included).
@@ -665,6 +680,20 @@ mod tests {
                 prop_assert!((d - want[i * m + i]).abs() <= 1e-13 * top);
             }
         });
+    }
+
+    /// A structure with a non-finite number or contacts out of order is not valid, nor one
+    /// asked about a different number of contacts.
+    #[test]
+    fn chain_coupling_checks_its_structure() {
+        let c = random(10, 3, 7);
+        assert!(c.is_valid_for(c.len()) && !c.is_valid_for(c.len() + 1));
+        let mut groups = c.groups.clone();
+        groups[1].levers[0] = f64::NAN;
+        assert!(!ChainCoupling::new(10, c.len(), groups).is_valid_for(c.len()));
+        let mut groups = c.groups.clone();
+        groups[2].start += 1;
+        assert!(!ChainCoupling::new(10, c.len(), groups).is_valid_for(c.len()));
     }
 
     /// The chord factors solve the bordered system of the block lower triangle of C + E (the
