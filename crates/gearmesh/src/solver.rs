@@ -16,6 +16,7 @@
 
 use smallvec::SmallVec;
 
+use crate::numerics::chains::{ChainCoupling, ChainFactors};
 use crate::numerics::dense::{dot_from, solve_flat, BorderedBlocks, Lu};
 use crate::stiffness::hertz::ContactLaw;
 
@@ -34,6 +35,16 @@ fn inline<T: Copy + Default>(values: [T; 2], len: usize) -> ContactVec<T> {
     let mut buf = [T::default(); INLINE_CONTACTS];
     buf[..2].copy_from_slice(&values);
     ContactVec::from_buf_and_len(buf, len)
+}
+
+/// n zeros, inline up to 64 (from a zeroed buffer: no element-wise pushes).
+#[inline]
+fn zeros(n: usize) -> SmallVec<[f64; 64]> {
+    if n <= 64 {
+        SmallVec::from_buf_and_len([0.0; 64], n)
+    } else {
+        SmallVec::from_vec(vec![0.0; n])
+    }
 }
 
 /// A row-major matrix over contacts, inline up to [`INLINE_CONTACTS`]² entries.
@@ -79,7 +90,10 @@ pub enum Jacobian {
     /// triangle over the tooth pairs ([`BorderedBlocks`], docs/model.md §22.3). A step that the
     /// line search rejects or that reduces the residual less than fourfold refactors at the
     /// current forces (block-wise, then whole), then falls back to the exact Jacobian. The
-    /// steps go on to [`CHORD_MARGIN`] × the tolerance.
+    /// steps go on to [`CHORD_MARGIN`] × the tolerance. With the chain structure of a sliced
+    /// face ([`Problem::structure`]) the blocks are the tooth pairs, factored on their chains
+    /// ([`ChainCoupling::factor`], O(n) each), and the steps are Anderson-accelerated (depth
+    /// 5, Walker & Ni, SIAM J. Numer. Anal. 49 (2011) 1715–1735; docs/model.md §22.3).
     Frozen,
 }
 
@@ -150,6 +164,14 @@ pub struct Problem<'a, L: ContactLaw> {
     pub laws: &'a [L],
     /// Transmitted force F (N), > 0.
     pub force: f64,
+    /// The chain structure of `coupling` when the contacts are the slices of a sliced face with
+    /// coupled slices (docs/model.md §22.4): C F, the gaps and the chord matrix then go through
+    /// it in O(n) ([`ChainCoupling`]) instead of the dense rows, and `compliance` must be its
+    /// diagonal. `coupling` may then be empty: the steps that need the dense C (the exact
+    /// Jacobian, the whole chord matrix, the two-contact closed form) are left out, and a
+    /// solve that does not converge without them is repeated once with C from
+    /// [`ChainCoupling::dense`].
+    pub structure: Option<&'a ChainCoupling>,
 }
 
 /// Why the solver could not return an answer.
@@ -208,7 +230,7 @@ struct Equalities {
     residual: f64,
 }
 
-impl<L: ContactLaw> Problem<'_, L> {
+impl<'a, L: ContactLaw> Problem<'a, L> {
     /// Number of contacts.
     pub fn len(&self) -> usize {
         self.compliance.len()
@@ -222,6 +244,12 @@ impl<L: ContactLaw> Problem<'_, L> {
     #[inline]
     fn c(&self, i: usize, j: usize) -> f64 {
         self.coupling[i * self.len() + j]
+    }
+
+    /// True when the dense C is given (see [`Problem::structure`]).
+    #[inline]
+    fn has_dense(&self) -> bool {
+        self.coupling.len() == self.len() * self.len()
     }
 
     /// δ_h,i(F) of every contact, each law evaluated once (neighbours with the same law share it).
@@ -238,12 +266,18 @@ impl<L: ContactLaw> Problem<'_, L> {
         out
     }
 
-    fn validate(&self, deflections: &[f64]) -> Result<(), SolveError> {
+    /// The checks of the data; `rows`: no chain structure, the dense C required (a constant
+    /// at the one- and two-contact call sites, whose checks are then the dense ones alone).
+    #[inline]
+    fn validate(&self, deflections: &[f64], rows: bool) -> Result<(), SolveError> {
         let n = self.len();
         if n == 0 {
             return Err(SolveError::Invalid("no contacts"));
         }
-        if self.deviation.len() != n || self.laws.len() != n || self.coupling.len() != n * n {
+        if self.deviation.len() != n
+            || self.laws.len() != n
+            || !(self.has_dense() || !rows && self.coupling.is_empty())
+        {
             return Err(SolveError::Invalid("per-contact data of different lengths"));
         }
         if !(self.force > 0.0 && self.force.is_finite()) {
@@ -260,11 +294,18 @@ impl<L: ContactLaw> Problem<'_, L> {
             if !(d.is_finite() && d > 0.0) {
                 return Err(SolveError::Invalid("contact law"));
             }
-            for j in 0..n {
-                if i != j && !self.c(i, j).is_finite() {
-                    return Err(SolveError::Invalid("coupling compliance not finite"));
+            if rows {
+                for j in 0..n {
+                    if i != j && !self.c(i, j).is_finite() {
+                        return Err(SolveError::Invalid("coupling compliance not finite"));
+                    }
                 }
             }
+        }
+        if !rows && self.structure.is_some_and(|c| !c.is_valid_for(n)) {
+            return Err(SolveError::Invalid(
+                "coupling structure not finite or not of these contacts",
+            ));
         }
         Ok(())
     }
@@ -289,12 +330,12 @@ impl<L: ContactLaw> Problem<'_, L> {
             0 => Err(SolveError::Invalid("no contacts")),
             // One and two contacts (every spur position): the law's deflections at F on the
             // stack, no per-contact vectors before the solution.
-            1 if self.laws.len() == 1 => {
+            1 if self.laws.len() == 1 && self.structure.is_none() => {
                 let deflections = [self.laws[0].deflection(self.force)];
-                self.validate(&deflections)?;
+                self.validate(&deflections, true)?;
                 Ok(self.solve_single(deflections[0]))
             }
-            2 if self.laws.len() == 2 => {
+            2 if self.laws.len() == 2 && self.structure.is_none() => {
                 let (l1, l2) = (self.laws[0], self.laws[1]);
                 let h1 = l1.deflection(self.force);
                 let h2 = if l2 == l1 {
@@ -303,7 +344,7 @@ impl<L: ContactLaw> Problem<'_, L> {
                     l2.deflection(self.force)
                 };
                 let deflections = [h1, h2];
-                self.validate(&deflections)?;
+                self.validate(&deflections, true)?;
                 // The closed form, else one change at a time (two contacts have four sets).
                 match self.solve_two(options, &deflections) {
                     Some(sol) => Ok(sol),
@@ -318,8 +359,9 @@ impl<L: ContactLaw> Problem<'_, L> {
             }
             _ => {
                 let deflections = self.deflections_at_force();
-                self.validate(&deflections)?;
+                self.validate(&deflections, self.structure.is_none())?;
                 self.general(options, &deflections)
+                    .or_else(|e| self.with_dense(e, options))
             }
         }
     }
@@ -436,6 +478,9 @@ impl<L: ContactLaw> Problem<'_, L> {
     /// its secant compliance at the current share (exact for linear contact).
     fn secant_guess(&self, idx: &[usize], guess: &[f64]) -> ContactVec<f64> {
         let m = idx.len();
+        if !self.has_dense() {
+            return self.equal_shares(m);
+        }
         let (mut a, mut b) = self.bordered(
             idx,
             |i, share| (self.laws[i].secant(share), -self.deviation[i]),
@@ -490,7 +535,7 @@ impl<L: ContactLaw> Problem<'_, L> {
     /// The tangent start of [`Jacobian::Frozen`]: Newton's step in the forces from the shares
     /// of `guess`, (C + E₀) F − δ = −e − δ_h(F₀) + E₀ F₀ with E₀ = dδ_h/dF(F₀) (the secant start
     /// for a linear law), with the block lower-triangular chord matrix, and its factors.
-    fn tangent_guess(&self, idx: &[usize], guess: &[f64]) -> Option<(ContactVec<f64>, Chord)> {
+    fn tangent_guess(&self, idx: &[usize], guess: &[f64]) -> Option<(ContactVec<f64>, Chord<'a>)> {
         let (chord, mut b) = self.chord(idx, guess, true)?;
         chord.solve(&mut b);
         Some((b, chord))
@@ -504,7 +549,7 @@ impl<L: ContactLaw> Problem<'_, L> {
         idx: &[usize],
         forces: &[f64],
         blocked: bool,
-    ) -> Option<(Chord, ContactVec<f64>)> {
+    ) -> Option<(Chord<'a>, ContactVec<f64>)> {
         let m = idx.len();
         let tangent = |i: usize, share: f64| {
             let e = self.laws[i].slope(share);
@@ -513,6 +558,35 @@ impl<L: ContactLaw> Problem<'_, L> {
                 -self.deviation[i] - self.laws[i].deflection(share) + e * share,
             )
         };
+        if let (Some(c), true) = (self.structure, blocked) {
+            // The chain structure: E and the right-hand side on every contact (0 off the set).
+            let n = self.len();
+            let mut active: SmallVec<[bool; 64]> = smallvec::smallvec![false; n];
+            let mut all: SmallVec<[f64; 64]> = smallvec::smallvec![1.0; n];
+            let (mut slopes, mut b): (ContactVec<f64>, ContactVec<f64>) = (
+                ContactVec::with_capacity(m),
+                ContactVec::with_capacity(m + 1),
+            );
+            for &i in idx {
+                let (e, rhs) = tangent(i, forces[i].max(self.force / m as f64 * 1e-2));
+                active[i] = true;
+                all[i] = e;
+                slopes.push(e);
+                b.push(rhs);
+            }
+            b.push(self.force);
+            let factors = c.factor(&active, &all)?;
+            return Some((
+                Chord {
+                    factors: Factors::Chains(factors, idx.iter().copied().collect()),
+                    slopes,
+                },
+                b,
+            ));
+        }
+        if !self.has_dense() {
+            return None;
+        }
         let runs = if blocked {
             self.coupled_runs(idx)
         } else {
@@ -575,7 +649,7 @@ impl<L: ContactLaw> Problem<'_, L> {
 
     /// The chord matrix (`blocked` or whole) at the forces `f` of the active set `idx` (`f[k]`
     /// on contact idx[k]).
-    fn chord_at(&self, idx: &[usize], f: &[f64], blocked: bool) -> Option<Chord> {
+    fn chord_at(&self, idx: &[usize], f: &[f64], blocked: bool) -> Option<Chord<'a>> {
         let mut all: SmallVec<[f64; 64]> = smallvec::smallvec![0.0; self.len()];
         for (k, &i) in idx.iter().enumerate() {
             all[i] = f[k];
@@ -590,7 +664,7 @@ impl<L: ContactLaw> Problem<'_, L> {
         let mut f: ContactVec<f64> = smallvec::smallvec![0.0; m];
         let mut df: ContactVec<f64> = smallvec::smallvec![0.0; m];
         // The forces on every contact (0 off the set): the coupling sum runs over whole rows.
-        let mut all: SmallVec<[f64; 64]> = smallvec::smallvec![0.0; n];
+        let mut all = zeros(n);
         for (k, &i) in idx.iter().enumerate() {
             (f[k], df[k]) = self.laws[i].force(z[k]);
             all[i] = f[k];
@@ -599,11 +673,21 @@ impl<L: ContactLaw> Problem<'_, L> {
         let (mut max, mut squares) = (0.0_f64, 0.0);
         let mut total = 0.0;
         let dscale = scale + z[m].abs();
+        // With the chain structure, C F on every contact in O(n) (the diagonal included).
+        let mut moved = SmallVec::new();
+        if let Some(c) = self.structure {
+            moved = zeros(n);
+            c.apply(&all, &mut moved);
+        }
         for (k, &i) in idx.iter().enumerate() {
-            let row = &self.coupling[i * n..i * n + n];
-            let v = self.compliance[i] * f[k] + z[k] + self.deviation[i] - z[m];
-            let v = dot_from(v, &row[..i], &all[..i]);
-            let v = dot_from(v, &row[i + 1..], &all[i + 1..]);
+            let v = if self.structure.is_some() {
+                moved[i] + z[k] + self.deviation[i] - z[m]
+            } else {
+                let row = &self.coupling[i * n..i * n + n];
+                let v = self.compliance[i] * f[k] + z[k] + self.deviation[i] - z[m];
+                let v = dot_from(v, &row[..i], &all[..i]);
+                dot_from(v, &row[i + 1..], &all[i + 1..])
+            };
             r[k] = v;
             max = max.max(v.abs() / dscale);
             squares += (v / dscale).powi(2);
@@ -626,6 +710,9 @@ impl<L: ContactLaw> Problem<'_, L> {
     #[inline]
     fn newton_step(&self, idx: &[usize], at: &Residuals) -> Option<ContactVec<f64>> {
         let m = idx.len();
+        if !self.has_dense() {
+            return None;
+        }
         let dim = m + 1;
         let mut jac: Matrix = smallvec::smallvec![0.0; dim * dim];
         for (k, &i) in idx.iter().enumerate() {
@@ -715,12 +802,34 @@ impl<L: ContactLaw> Problem<'_, L> {
             Jacobian::Exact => options.tolerance,
             Jacobian::Frozen => options.tolerance * CHORD_MARGIN,
         };
+        // The chord on the chain structure is accelerated (Anderson): its block Gauss–Seidel
+        // matrix leaves out the earlier pairs' coupling from the later ones, a linear rate of
+        // ≈ 10 per step that the acceleration turns into GMRES's.
+        let mut anderson = Anderson::default();
+        let mut plain = None;
         while at.max > target && iterations < options.max_newton_iterations {
             iterations += 1;
             let step = match &chord {
+                Some(
+                    c @ Chord {
+                        factors: Factors::Chains(..),
+                        ..
+                    },
+                ) => {
+                    let step = c.step(&at.r);
+                    match anderson.step(&z, &step) {
+                        Some(fast) => {
+                            plain = Some(step);
+                            fast
+                        }
+                        None => step,
+                    }
+                }
                 Some(c) => c.step(&at.r),
                 None => match self.newton_step(&idx, &at) {
                     Some(step) => step,
+                    // The exact Jacobian needs the dense C.
+                    None if !self.has_dense() => break,
                     None => {
                         // Singular Jacobian (every z at 0): nudge the z up and retry.
                         for (k, &i) in idx.iter().enumerate() {
@@ -733,7 +842,13 @@ impl<L: ContactLaw> Problem<'_, L> {
                 },
             };
             let before = at.max;
-            let accepted = match self.line_search(&idx, &z, &at, &step, scale, options, target) {
+            let mut next = self.line_search(&idx, &z, &at, &step, scale, options, target);
+            if let (None, Some(step)) = (&next, plain.take()) {
+                // The accelerated step failed: the chord's own, and a fresh history.
+                anderson = Anderson::default();
+                next = self.line_search(&idx, &z, &at, &step, scale, options, target);
+            }
+            let accepted = match next {
                 Some(next) => {
                     (z, at) = next;
                     true
@@ -752,6 +867,7 @@ impl<L: ContactLaw> Problem<'_, L> {
                 };
             if chord.is_some() && (!accepted || slow) {
                 refactored += 1;
+                anderson = Anderson::default();
                 chord = (refactored <= 2)
                     .then(|| self.chord_at(&idx, &at.f, refactored == 1))
                     .flatten();
@@ -782,9 +898,22 @@ impl<L: ContactLaw> Problem<'_, L> {
     ) -> Option<(usize, f64)> {
         let scale = scale + eq.lste.abs();
         let mut worst: Option<(usize, f64)> = None;
+        // With the chain structure, C F once for every gap (an open contact carries nothing, so
+        // the diagonal adds nothing).
+        let mut moved = SmallVec::new();
+        match self.structure {
+            // No open contact, no gap to check.
+            Some(c) if set.iter().any(|&s| !s) => {
+                moved = zeros(self.len());
+                c.apply(&eq.forces, &mut moved);
+            }
+            _ => {}
+        }
         for i in 0..self.len() {
             let v = if set[i] {
                 -eq.forces[i] / self.force
+            } else if self.structure.is_some() {
+                (eq.lste - (self.deviation[i] + moved[i])) / scale
             } else {
                 let mut gap = self.deviation[i];
                 for j in 0..self.len() {
@@ -817,8 +946,31 @@ impl<L: ContactLaw> Problem<'_, L> {
             return Err(SolveError::Invalid("no contacts"));
         }
         let deflections = self.deflections_at_force();
-        self.validate(&deflections)?;
+        self.validate(&deflections, self.structure.is_none())?;
         self.general(options, &deflections)
+            .or_else(|e| self.with_dense(e, options))
+    }
+
+    /// After a solve on the chain structure alone that did not converge: the same with the
+    /// dense C from the chains beside them, for the steps that need it (the whole chord matrix,
+    /// the exact Jacobian); `error` otherwise.
+    #[cold]
+    fn with_dense(
+        &self,
+        error: SolveError,
+        options: &SolverOptions,
+    ) -> Result<Solution, SolveError> {
+        match (&error, self.structure) {
+            (SolveError::NotConverged { .. }, Some(c)) if !self.has_dense() && !c.is_empty() => {
+                let dense = c.dense();
+                Problem {
+                    coupling: &dense,
+                    ..*self
+                }
+                .solve_with(options)
+            }
+            _ => Err(error),
+        }
     }
 
     /// The first active set: contacts whose deviation is within reach of the load (a generous
@@ -1004,24 +1156,39 @@ struct Residuals {
 }
 
 /// The factored bordered matrix of [`Jacobian::Frozen`] and its E₀ = dδ_h/dF at the start.
-struct Chord {
-    factors: Factors,
+struct Chord<'c> {
+    factors: Factors<'c>,
     slopes: ContactVec<f64>,
 }
 
 /// The factors of a chord matrix: the whole bordered matrix, or its block lower triangle (the
 /// blocks the runs of strongly coupled contacts, [`Problem::coupled_runs`]) with the border.
-enum Factors {
+enum Factors<'c> {
     Whole(Lu),
     Blocks(BorderedBlocks),
+    /// The chain structure's factors over every contact, and the active contacts.
+    Chains(ChainFactors<'c>, ContactVec<usize>),
 }
 
-impl Chord {
+impl Chord<'_> {
     /// Solves the chord matrix's system in place.
     fn solve(&self, b: &mut [f64]) {
         match &self.factors {
             Factors::Whole(lu) => lu.solve(b),
             Factors::Blocks(blocks) => blocks.solve(b),
+            Factors::Chains(factors, idx) => {
+                let n = factors.len();
+                let mut all: SmallVec<[f64; 64]> = smallvec::smallvec![0.0; n + 1];
+                for (k, &i) in idx.iter().enumerate() {
+                    all[i] = b[k];
+                }
+                all[n] = b[idx.len()];
+                factors.solve(&mut all);
+                for (k, &i) in idx.iter().enumerate() {
+                    b[k] = all[i];
+                }
+                b[idx.len()] = all[n];
+            }
         }
     }
 
@@ -1033,6 +1200,80 @@ impl Chord {
             *yk *= e;
         }
         y
+    }
+}
+
+/// Depth of the Anderson acceleration of the chord: the last this many differences.
+const ANDERSON_DEPTH: usize = 5;
+
+/// Anderson acceleration (type II) of the fixed-point iteration z ← z + f(z), f the chord step
+/// (D. G. Anderson, J. ACM 12 (1965) 547–560; H. F. Walker & P. Ni, SIAM J. Numer. Anal. 49
+/// (2011) 1715–1735): with the differences ΔZ, ΔF of the last [`ANDERSON_DEPTH`] iterates and
+/// their steps, γ = argmin ‖f_k − ΔF γ‖₂ (by the normal equations ΔFᵀΔF γ = ΔFᵀ f_k, the Gram
+/// matrix kept from step to step) and the step f_k − (ΔZ + ΔF) γ. On a linear problem it is
+/// GMRES preconditioned by the chord matrix (Walker & Ni, Theorem 2.2). Every step is checked by
+/// the line search on the true residuals, a failed one replaced by the chord's own.
+#[derive(Default)]
+struct Anderson {
+    /// z_{k−1} and f_{k−1}.
+    last: Option<(ContactVec<f64>, ContactVec<f64>)>,
+    /// Columns z_k − z_{k−1} and f_k − f_{k−1}, oldest first.
+    dz: Vec<ContactVec<f64>>,
+    df: Vec<ContactVec<f64>>,
+    /// (ΔFᵀΔF)_ij of the columns.
+    gram: [[f64; ANDERSON_DEPTH]; ANDERSON_DEPTH],
+}
+
+impl Anderson {
+    /// Records the iterate z and its step f; the accelerated step, None without history or
+    /// with a (numerically) singular ΔFᵀΔF.
+    fn step(&mut self, z: &[f64], f: &[f64]) -> Option<ContactVec<f64>> {
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        if let Some((z0, f0)) = self.last.take() {
+            if self.df.len() == ANDERSON_DEPTH {
+                self.dz.remove(0);
+                self.df.remove(0);
+                for i in 1..ANDERSON_DEPTH {
+                    for j in 1..ANDERSON_DEPTH {
+                        self.gram[i - 1][j - 1] = self.gram[i][j];
+                    }
+                }
+            }
+            let col: ContactVec<f64> = f.iter().zip(&f0).map(|(a, b)| a - b).collect();
+            let p = self.df.len();
+            for (i, c) in self.df.iter().enumerate() {
+                let g = dot(c, &col);
+                (self.gram[i][p], self.gram[p][i]) = (g, g);
+            }
+            self.gram[p][p] = dot(&col, &col);
+            self.dz
+                .push(z.iter().zip(&z0).map(|(a, b)| a - b).collect());
+            self.df.push(col);
+        }
+        self.last = Some((z.into(), f.into()));
+        let p = self.df.len();
+        if p == 0 {
+            return None;
+        }
+        let mut a = [0.0; ANDERSON_DEPTH * ANDERSON_DEPTH];
+        let mut gamma = [0.0; ANDERSON_DEPTH];
+        for i in 0..p {
+            a[i * p..i * p + p].copy_from_slice(&self.gram[i][..p]);
+            gamma[i] = dot(&self.df[i], f);
+        }
+        if !solve_flat(&mut a[..p * p], &mut gamma[..p], p) {
+            // Dependent columns: a fresh history from here.
+            self.dz.clear();
+            self.df.clear();
+            return None;
+        }
+        let mut out: ContactVec<f64> = f.into();
+        for (j, g) in gamma[..p].iter().enumerate() {
+            for ((o, a), b) in out.iter_mut().zip(&self.dz[j]).zip(&self.df[j]) {
+                *o -= g * (a + b);
+            }
+        }
+        out.iter().all(|x| x.is_finite()).then_some(out)
     }
 }
 

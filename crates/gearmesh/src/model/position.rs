@@ -10,6 +10,7 @@ use std::borrow::Cow;
 
 use super::{MeshGeometry, PairResult, PositionResult, PreparedPair};
 use crate::geometry::Side;
+use crate::numerics::chains::ChainCoupling;
 use crate::solver::{ContactVec, Problem, Solution, SolveError};
 use crate::stiffness::hertz::{ContactLaw, Law};
 use smallvec::SmallVec;
@@ -23,6 +24,8 @@ pub(super) struct ContactSet<'g> {
     laws: Cow<'g, [Law]>,
     /// Coupling C_ij (m/N), row-major n × n.
     coupling: &'g [f64],
+    /// Its chain structure (a sliced face with coupled slices).
+    structure: Option<&'g ChainCoupling>,
     /// Which contacts can touch; None: all (boxed: the healthy path moves only a null pointer).
     reachable: Option<Box<[bool]>>,
 }
@@ -44,6 +47,7 @@ impl PreparedPair {
             compliance: Cow::Borrowed(&geometry.compliance),
             laws: Cow::Borrowed(&geometry.laws),
             coupling: &geometry.coupling,
+            structure: geometry.structure.as_ref(),
             reachable: None,
         };
         let Some(faults) = self.faults() else {
@@ -132,6 +136,7 @@ impl PreparedPair {
                 deviation: &deviation,
                 laws: &set.laws,
                 force,
+                structure: set.structure,
             }
             .solve_with(&self.solver)?,
             Some(keep) => self.solve_subset(set, keep, &deviation, force)?,
@@ -142,15 +147,29 @@ impl PreparedPair {
             // The coupling of a sliced mesh is not between neighbouring list entries: each
             // contact's remaining gap is reported here.
             let n = pairs.len();
+            // C F at once through the chains (O(n)) when the set has them.
+            // (A loaded contact's gap is 0: nothing to compute when every contact is loaded.)
+            let open = pairs.iter().any(|pr| !pr.loaded);
+            let chained: Option<SmallVec<[f64; 64]>> = set.structure.map(|c| {
+                let mut out: SmallVec<[f64; 64]> = smallvec::smallvec![0.0; n];
+                if open {
+                    c.apply(&sol.forces, &mut out);
+                }
+                out
+            });
             for i in 0..n {
                 if set.reachable.as_ref().is_some_and(|r| !r[i]) {
                     pairs[i].gap = None;
                     continue;
                 }
-                let mut moved =
-                    deviation[i] + pairs[i].contact_deflection + set.compliance[i] * pairs[i].force;
-                for j in (0..n).filter(|&j| j != i) {
-                    moved += set.coupling[i * n + j] * pairs[j].force;
+                let mut moved = deviation[i] + pairs[i].contact_deflection;
+                if let Some(cf) = &chained {
+                    moved += cf[i];
+                } else {
+                    moved += set.compliance[i] * pairs[i].force;
+                    for j in (0..n).filter(|&j| j != i) {
+                        moved += set.coupling[i * n + j] * pairs[j].force;
+                    }
                 }
                 pairs[i].gap = Some(if pairs[i].loaded {
                     0.0
@@ -201,10 +220,19 @@ impl PreparedPair {
         let m = idx.len();
         let pick = |v: &[f64]| -> ContactVec<f64> { idx.iter().map(|&i| v[i]).collect() };
         let laws: ContactVec<Law> = idx.iter().map(|&i| set.laws[i]).collect();
+        // The subset's rows and columns of C (the chains' dense C when they hold it).
+        let chained: Vec<f64>;
+        let full = match set.structure {
+            Some(c) if set.coupling.is_empty() => {
+                chained = c.dense();
+                &chained[..]
+            }
+            _ => set.coupling,
+        };
         let mut coupling: SmallVec<[f64; 36]> = smallvec::smallvec![0.0; m * m];
         for (a, &i) in idx.iter().enumerate() {
             for (b, &j) in idx.iter().enumerate() {
-                coupling[a * m + b] = set.coupling[i * n + j];
+                coupling[a * m + b] = if a == b { 0.0 } else { full[i * n + j] };
             }
         }
         let sub = Problem {
@@ -213,6 +241,7 @@ impl PreparedPair {
             deviation: &pick(deviation),
             laws: &laws,
             force,
+            structure: None,
         }
         .solve_with(&self.solver)?;
         let mut sol = Solution {
