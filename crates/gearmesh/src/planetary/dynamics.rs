@@ -151,6 +151,14 @@ impl SetState {
     pub fn q(&self) -> &[f64] {
         &self.q
     }
+
+    /// Newmark's predictors over a step h: v0 + h/2 a0 and q0 + h v0 + h²/4 a0.
+    fn predicted(&self, h: f64) -> (Vec<f64>, Vec<f64>) {
+        let vp = self.v.iter().zip(&self.a).map(|(v, a)| v + 0.5 * h * a);
+        let qp = (self.q.iter().zip(&self.v).zip(&self.a))
+            .map(|((q, v), a)| q + h * v + 0.25 * h * h * a);
+        (vp.collect(), qp.collect())
+    }
 }
 
 /// A mesh spring of the dynamic model.
@@ -484,10 +492,7 @@ impl SetModel {
         fm: f64,
     ) -> SetState {
         let (n, m) = (self.dof, self.meshes.len());
-        let vp: Vec<f64> = (0..n).map(|i| s.v[i] + 0.5 * h * s.a[i]).collect();
-        let qp: Vec<f64> = (0..n)
-            .map(|i| s.q[i] + h * s.v[i] + 0.25 * h * h * s.a[i])
-            .collect();
+        let (vp, qp) = s.predicted(h);
         // r = f − C vp − K qp, the meshes' terms from their vectors.
         let mut r = self.load.clone();
         for (i, ri) in r.iter_mut().enumerate() {
@@ -547,10 +552,7 @@ impl SetModel {
         }
         let n = self.dof;
         self.system(w, tau1, fm, contact);
-        let vp: Vec<f64> = (0..n).map(|i| s.v[i] + 0.5 * h * s.a[i]).collect();
-        let qp: Vec<f64> = (0..n)
-            .map(|i| s.q[i] + h * s.v[i] + 0.25 * h * h * s.a[i])
-            .collect();
+        let (vp, qp) = s.predicted(h);
         let mut r = w.f.clone();
         for i in 0..n {
             let row = i * n..(i + 1) * n;
